@@ -1,0 +1,192 @@
+"""The humanoid: which asset, its joints (names, limits, torque limits), reading its state, driving it."""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet
+import pybullet_data
+from pybullet_utils.bullet_client import BulletClient
+
+_ASSETS = os.path.join(os.path.dirname(__file__), "assets")
+
+#: Selectable bodies: model name -> (MJCF path, whether the file brings a floor of its own).
+MODELS: dict[str, str] = {
+    "humanoid17": os.path.join(_ASSETS, "humanoid17.xml"),
+    "humanoid21": os.path.join(pybullet_data.getDataPath(), "mjcf", "humanoid.xml"),
+    "humanoid17_noankle": os.path.join(pybullet_data.getDataPath(), "mjcf", "humanoid_symmetric.xml"),
+}
+
+# PyBullet's MJCF import drops the motor gears, so torque limits (N*m) are set here, by the
+# joint name's suffix. These let the prototype's gait walk (shared/design/findings.md).
+_TORQUE_LIMITS: tuple[tuple[str, float], ...] = (
+    ("hip_y", 300.0),
+    ("knee", 250.0),
+    ("hip_x", 200.0),
+    ("hip_z", 150.0),
+    ("abdomen", 150.0),
+    ("ankle_y", 120.0),
+    ("ankle_x", 80.0),
+    ("shoulder", 60.0),
+    ("elbow", 40.0),
+)
+
+# The head is a sphere of the torso body, 0.19 m above the torso's origin in all three assets.
+_HEAD_OFFSET = 0.19
+# Position-motor gains that gave smooth, bounded tracking in the prototype.
+POSITION_GAIN = 0.3
+VELOCITY_GAIN = 1.0
+
+
+def torque_limit(joint_name: str) -> float:
+    for suffix, limit in _TORQUE_LIMITS:
+        if suffix in joint_name:
+            return limit
+    raise ValueError(f"no torque limit is known for joint {joint_name!r}")
+
+
+@dataclass
+class BodyState:
+    """One reading of the humanoid, in world coordinates (SI units)."""
+
+    position: tuple[float, float, float]
+    orientation: tuple[float, float, float, float]  # quaternion x, y, z, w
+    linear_velocity: tuple[float, float, float]
+    angular_velocity: tuple[float, float, float]
+    joint_positions: np.ndarray
+    joint_velocities: np.ndarray
+    joint_torques: np.ndarray
+    left_contact: bool
+    right_contact: bool
+    head_forward: float  # head minus centroid of the feet, along +x
+    head_lateral: float  # ... along +y
+
+
+class Humanoid:
+    """A humanoid loaded into a client: joint table, reset, motor commands and state reads.
+
+    :param client: the physics client that owns the body.
+    :param model: one of ``MODELS``.
+    :param ground_id: the ground's body id, for foot contacts.
+    :param foot_friction: lateral friction of the feet; the contact's friction is about the
+        product of the ground's and the foot's coefficients.
+    """
+
+    def __init__(self, client: BulletClient, model: str, ground_id: int, foot_friction: float = 1.0) -> None:
+        self.client = client
+        self.model = model
+        self.ground_id = ground_id
+        bodies = client.loadMJCF(MODELS[model])
+        # humanoid.xml brings its own floor: keep only the body that has joints.
+        self.body_id = next(b for b in bodies if client.getNumJoints(b) > 0)
+        for b in bodies:
+            if b != self.body_id:
+                client.removeBody(b)
+
+        names, ids, lower, upper = [], [], [], []
+        self.link_index: dict[str, int] = {}
+        for j in range(client.getNumJoints(self.body_id)):
+            info = client.getJointInfo(self.body_id, j)
+            self.link_index[info[12].decode()] = j
+            if info[2] == pybullet.JOINT_REVOLUTE:
+                names.append(info[1].decode())
+                ids.append(j)
+                lower.append(info[8])
+                upper.append(info[9])
+        self.joint_names: tuple[str, ...] = tuple(names)
+        self.joint_ids: list[int] = ids
+        self.joint_lower = np.asarray(lower, dtype=np.float64)
+        self.joint_upper = np.asarray(upper, dtype=np.float64)
+        self.torque_limits = np.asarray([torque_limit(n) for n in names], dtype=np.float64)
+        self.left_foot = self.link_index["left_foot"]
+        self.right_foot = self.link_index["right_foot"]
+        self.total_mass = float(
+            sum(client.getDynamicsInfo(self.body_id, j)[0] for j in range(-1, client.getNumJoints(self.body_id)))
+        )
+        for foot in (self.left_foot, self.right_foot):
+            client.changeDynamics(self.body_id, foot, lateralFriction=float(foot_friction))
+
+        # The assets stand with the feet 0.15-0.23 m in the air; start with the lowest point on the ground.
+        lowest = min(client.getAABB(self.body_id, j)[0][2] for j in range(-1, client.getNumJoints(self.body_id)))
+        base_z = client.getBasePositionAndOrientation(self.body_id)[0][2]
+        self.start_position = (0.0, 0.0, base_z - lowest + 0.002)
+        client.resetBasePositionAndOrientation(self.body_id, self.start_position, (0.0, 0.0, 0.0, 1.0))
+
+        # Bullet's default velocity motors would brake every joint: switch them off once.
+        n = len(ids)
+        client.setJointMotorControlArray(
+            self.body_id, ids, pybullet.VELOCITY_CONTROL, targetVelocities=[0.0] * n, forces=[0.0] * n
+        )
+        self._forces = self.torque_limits.tolist()
+        self._pgains = [POSITION_GAIN] * n
+        self._vgains = [VELOCITY_GAIN] * n
+
+    @property
+    def n_joints(self) -> int:
+        return len(self.joint_ids)
+
+    def reset(self, joint_positions: np.ndarray, joint_velocities: np.ndarray) -> None:
+        """Put the body back at its start pose with the given joint state."""
+        c = self.client
+        c.resetBasePositionAndOrientation(self.body_id, self.start_position, (0.0, 0.0, 0.0, 1.0))
+        c.resetBaseVelocity(self.body_id, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+        for j, q, v in zip(self.joint_ids, joint_positions.tolist(), joint_velocities.tolist()):
+            c.resetJointState(self.body_id, j, q, v)
+
+    def set_position_targets(self, targets: np.ndarray) -> None:
+        """Drive every joint toward ``targets`` (radians) with position motors of bounded force."""
+        self.client.setJointMotorControlArray(
+            self.body_id,
+            self.joint_ids,
+            pybullet.POSITION_CONTROL,
+            targetPositions=targets.tolist(),
+            forces=self._forces,
+            positionGains=self._pgains,
+            velocityGains=self._vgains,
+        )
+
+    def set_torques(self, torques: np.ndarray) -> None:
+        """Apply joint torques (N*m) for the next ``stepSimulation`` call."""
+        self.client.setJointMotorControlArray(
+            self.body_id, self.joint_ids, pybullet.TORQUE_CONTROL, forces=torques.tolist()
+        )
+
+    def read(self) -> BodyState:
+        """Read the whole state with as few client calls as the API allows (this is the hot path)."""
+        c, b = self.client, self.body_id
+        pos, orn = c.getBasePositionAndOrientation(b)
+        lin, ang = c.getBaseVelocity(b)
+        joints = c.getJointStates(b, self.joint_ids)
+        q = np.fromiter((s[0] for s in joints), dtype=np.float64, count=len(joints))
+        dq = np.fromiter((s[1] for s in joints), dtype=np.float64, count=len(joints))
+        tau = np.fromiter((s[3] for s in joints), dtype=np.float64, count=len(joints))
+
+        left = right = False
+        for point in c.getContactPoints(bodyA=b, bodyB=self.ground_id):
+            # Bullet also reports near-contacts with zero force: a foot touches only when pushed.
+            if point[9] > 0.0:
+                if point[3] == self.left_foot:
+                    left = True
+                elif point[3] == self.right_foot:
+                    right = True
+
+        feet = c.getLinkStates(b, [self.left_foot, self.right_foot])
+        fx = 0.5 * (feet[0][0][0] + feet[1][0][0])
+        fy = 0.5 * (feet[0][0][1] + feet[1][0][1])
+        x, y, z, w = orn
+        # The head sits _HEAD_OFFSET along the torso's up axis (third column of its rotation).
+        head_x = pos[0] + _HEAD_OFFSET * 2.0 * (x * z + w * y)
+        head_y = pos[1] + _HEAD_OFFSET * 2.0 * (y * z - w * x)
+        return BodyState(pos, orn, lin, ang, q, dq, tau, left, right, head_x - fx, head_y - fy)
+
+
+def euler_from_quaternion(q: tuple[float, float, float, float]) -> tuple[float, float, float]:
+    """Roll, pitch, yaw (radians) of a quaternion (x, y, z, w), as pybullet.getEulerFromQuaternion."""
+    x, y, z, w = q
+    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
+    yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return roll, pitch, yaw

@@ -1,0 +1,412 @@
+"""HumanoidWalkEnv: a 17-DoF PyBullet humanoid that should move forward along +x, fast."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from humanoid_walk_env.balance_assist import BalanceAssist
+from humanoid_walk_env.body import MODELS, BodyState, Humanoid, euler_from_quaternion
+from humanoid_walk_env.sim import Simulation
+
+#: Ground friction of the registered ids. Bullet combines the ground's and the foot's (1.0)
+#: coefficients to about their product, so these are the contact's friction coefficients.
+HIGH_FRICTION = 1.0
+LOW_FRICTION = 0.1
+
+CONTROL_MODES = ("position", "torque")
+_TORSO_NAMES = (
+    "torso_z",
+    "torso_roll",
+    "torso_pitch",
+    "torso_yaw",
+    "torso_vx",
+    "torso_vy",
+    "torso_vz",
+    "torso_wx",
+    "torso_wy",
+    "torso_wz",
+)
+_TAIL_NAMES = ("left_foot_contact", "right_foot_contact", "head_forward", "head_lateral")
+# Joint velocities are scaled into roughly [-1, 1] for learners; the scale is part of the contract.
+JOINT_VELOCITY_SCALE = 0.1
+# A state past these bounds means the solver blew up, not that the humanoid moves fast.
+_MAX_SPEED = 100.0
+
+
+class HumanoidWalkEnv(gym.Env):
+    """
+    ## Description
+    A humanoid of 17 actuated hinges (the count of *Two Approaches for Learning Humanoid Walking*)
+    stands on a flat plane in the Bullet physics engine and is rewarded for moving its torso forward
+    along +x. Each leg has a hip (``hip_x``: abduction, ``hip_y``: flexion), a knee and an ankle
+    (``ankle_y``: toe up/down, ``ankle_x``: roll); the waist bends forward (``abdomen_y``) and each
+    arm has two shoulder hinges and an elbow. ``model=`` also selects pybullet_data's 21-hinge
+    ``humanoid.xml`` (floor removed) or its 17-hinge ``humanoid_symmetric.xml``, which has no ankles.
+    Two grounds are registered: ``HumanoidWalk-v0`` (friction 1.0) and ``HumanoidWalkSlippery-v0``
+    (friction 0.1: the feet slide). The physics runs at 240 Hz and the controller at 60 Hz.
+
+    Joint signs: negative ``hip_y`` swings the foot forward; the knee's range is about -160 to -2
+    degrees, negative is flexion; positive ``ankle_y`` points the toe down; ``ankle_y = knee - hip_y``
+    keeps the foot flat.
+
+    ## Action Space
+    ``Box(-1, 1, (n_joints,), float32)``, one entry per hinge, in the order of ``action_names``.
+    For ``humanoid17``:
+
+    | index | joint | range (deg) | torque limit (N m) |
+    |---|---|---|---|
+    | 0 | abdomen_y | -75 .. 30 | 150 |
+    | 1, 6 | right_hip_x, left_hip_x | -25 .. 5 | 200 |
+    | 2, 7 | right_hip_y, left_hip_y | -110 .. 20 | 300 |
+    | 3, 8 | right_knee, left_knee | -160 .. -2 | 250 |
+    | 4, 9 | right_ankle_y, left_ankle_y | -50 .. 50 | 120 |
+    | 5, 10 | right_ankle_x, left_ankle_x | -50 .. 50 | 80 |
+    | 11, 14 | right_shoulder1, left_shoulder1 | -85 .. 60, -60 .. 85 | 60 |
+    | 12, 15 | right_shoulder2, left_shoulder2 | -85 .. 60, -60 .. 85 | 60 |
+    | 13, 16 | right_elbow, left_elbow | -90 .. 50 | 40 |
+
+    With ``control="position"`` (default) an action is the joint targets normalised over each
+    joint's range, ``target = low + (a + 1) / 2 * (high - low)``, tracked by position motors whose
+    force is bounded by the torque limit. With ``control="torque"`` an action is the joint torque
+    as a fraction of its limit. Finite actions outside [-1, 1] are clipped; an action of the wrong
+    shape, or holding NaN or inf, raises ``ValueError``.
+
+    ## Observation Space
+    ``Box(-inf, inf, (10 + 2 * n_joints + 4,), float32)``; ``observation_names`` names every index.
+    For ``humanoid17`` (48 values):
+
+    | index | name | unit |
+    |---|---|---|
+    | 0 | torso_z: height of the torso's origin | m |
+    | 1-3 | torso_roll, torso_pitch, torso_yaw | rad |
+    | 4-6 | torso_vx, torso_vy, torso_vz: linear velocity, world frame | m/s |
+    | 7-9 | torso_wx, torso_wy, torso_wz: angular velocity, world frame | rad/s |
+    | 10-26 | ``<joint>_pos`` for each joint in action order, normalised to [-1, 1] over its range | - |
+    | 27-43 | ``<joint>_vel`` for each joint in action order, times 0.1 | rad/s / 10 |
+    | 44, 45 | left_foot_contact, right_foot_contact: 1.0 when the foot presses on the ground | - |
+    | 46, 47 | head_forward, head_lateral: the head minus the centroid of the two feet, along +x, +y | m |
+
+    The x and y position of the torso are left out (the task is the same anywhere on the plane);
+    they are in ``info``.
+
+    ## Rewards
+    ``reward = forward_reward - ctrl_cost + healthy_reward`` where
+    - *forward_reward*: ``forward_reward_weight * dx / dt``, the torso's forward velocity along +x (m/s);
+    - *ctrl_cost*: ``ctrl_cost_weight * sum(action ** 2)`` (0 by default);
+    - *healthy_reward*: ``healthy_reward`` for every step with the torso inside ``healthy_z_range`` (0 by default).
+
+    ``info`` of every step and reset holds each term beside ``x_position``, ``y_position``,
+    ``x_velocity``, ``torso_z``, ``left_foot_contact``, ``right_foot_contact``, ``mechanical_power``
+    (sum over joints of ``|tau * omega|`` at the end of the step, W) and ``physics_error``.
+
+    ## Starting State
+    The body stands at the origin facing +x with its lowest point on the ground, every joint at 0
+    (clipped into its range: the knees at -2 degrees), plus uniform noise in
+    ``[-reset_noise_scale, reset_noise_scale]`` on each joint's angle (rad) and velocity (rad/s).
+    The physics state is restored from a snapshot at each reset, so ``reset(seed=s)`` followed by
+    the same actions gives bit-identical observations.
+
+    ## Episode End
+    - Termination: the torso's height leaves ``healthy_z_range`` (the humanoid has fallen), when
+      ``terminate_when_unhealthy``; or the physics blew up (a non-finite or absurd state), which
+      sets ``info["physics_error"]`` and returns the last finite observation instead of NaNs.
+    - Truncation: ``max_episode_steps`` of the registration (1000 control steps, 16.7 s).
+
+    ## Arguments
+    ``gymnasium.make("HumanoidWalk-v0", **kwargs)`` with
+
+    | argument | default | meaning |
+    |---|---|---|
+    | model | "humanoid17" | "humanoid17", "humanoid21" or "humanoid17_noankle" |
+    | control | "position" | "position" (joint targets) or "torque" |
+    | ground_friction | 1.0 (0.1 for Slippery) | lateral friction of the plane, >= 0 |
+    | foot_friction | 1.0 | lateral friction of the feet, >= 0 |
+    | frame_skip | 4 | physics steps per control step, >= 1 |
+    | physics_hz | 240 | physics steps per second |
+    | balance_assist | False | apply the torso's balance aid (``balance_assist.py``) |
+    | assist_kp, assist_kd | 1500, 150 | the aid's roll/pitch stiffness and damping |
+    | forward_reward_weight | 1.0 | weight of the forward velocity |
+    | ctrl_cost_weight | 0.0 | weight of ``sum(action ** 2)`` |
+    | healthy_reward | 0.0 | reward per step while healthy |
+    | healthy_z_range | (0.8, 2.0) | torso heights that count as standing (m) |
+    | terminate_when_unhealthy | True | end the episode when the humanoid falls |
+    | reset_noise_scale | 0.01 | scale of the noise on the initial joint state |
+    | render_mode | None | "rgb_array" (headless, TinyRenderer) or "human" (PyBullet's GUI) |
+    | width, height | 320, 240 | size of rgb_array frames |
+
+    ## Version History
+    - v0: initial version.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 60}
+
+    def __init__(
+        self,
+        model: str = "humanoid17",
+        control: str = "position",
+        ground_friction: float = HIGH_FRICTION,
+        foot_friction: float = 1.0,
+        frame_skip: int = 4,
+        physics_hz: float = 240.0,
+        balance_assist: bool = False,
+        assist_kp: float = 1500.0,
+        assist_kd: float = 150.0,
+        forward_reward_weight: float = 1.0,
+        ctrl_cost_weight: float = 0.0,
+        healthy_reward: float = 0.0,
+        healthy_z_range: tuple[float, float] = (0.8, 2.0),
+        terminate_when_unhealthy: bool = True,
+        reset_noise_scale: float = 0.01,
+        render_mode: str | None = None,
+        width: int = 320,
+        height: int = 240,
+    ) -> None:
+        _check_arguments(
+            model, control, ground_friction, foot_friction, frame_skip, physics_hz, forward_reward_weight,
+            ctrl_cost_weight, healthy_reward, healthy_z_range, reset_noise_scale, render_mode, width, height,
+        )  # fmt: skip
+        self.model = model
+        self.control = control
+        self.ground_friction = float(ground_friction)
+        self.balance_assist = bool(balance_assist)
+        self._forward_reward_weight = float(forward_reward_weight)
+        self._ctrl_cost_weight = float(ctrl_cost_weight)
+        self._healthy_reward = float(healthy_reward)
+        self._healthy_z_range = (float(healthy_z_range[0]), float(healthy_z_range[1]))
+        self._terminate_when_unhealthy = bool(terminate_when_unhealthy)
+        self._reset_noise_scale = float(reset_noise_scale)
+        self.render_mode = render_mode
+        self.width, self.height = int(width), int(height)
+
+        self._sim = Simulation(physics_hz, int(frame_skip), gui=render_mode == "human")
+        ground = self._sim.add_ground(self.ground_friction)
+        self.body = Humanoid(self._sim.client, model, ground, foot_friction=foot_friction)
+        self._assist = BalanceAssist(kp=assist_kp, kd=assist_kd) if self.balance_assist else None
+
+        n = self.body.n_joints
+        self.joint_names: tuple[str, ...] = self.body.joint_names
+        self.action_names = self.joint_names
+        self.observation_names: tuple[str, ...] = (
+            _TORSO_NAMES
+            + tuple(f"{j}_pos" for j in self.joint_names)
+            + tuple(f"{j}_vel" for j in self.joint_names)
+            + _TAIL_NAMES
+        )
+        self.joint_lower = self.body.joint_lower.copy()
+        self.joint_upper = self.body.joint_upper.copy()
+        self._joint_mid = 0.5 * (self.joint_upper + self.joint_lower)
+        self._joint_half = 0.5 * (self.joint_upper - self.joint_lower)
+        self.total_mass = self.body.total_mass
+        self.dt = self._sim.dt
+        self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt))}
+
+        self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (len(self.observation_names),), dtype=np.float32)
+
+        self._initial_q = np.clip(np.zeros(n), self.joint_lower, self.joint_upper)
+        self.body.reset(self._initial_q, np.zeros(n))
+        self._snapshot = self._sim.save_state()
+        self._state: BodyState = self.body.read()
+        self._obs = self._observation(self._state)
+        self._x_velocity = 0.0
+        self._ctrl_cost = 0.0
+
+    # ------------------------------------------------------------------ conversions
+    def action_to_target(self, action: np.ndarray) -> np.ndarray:
+        """Joint targets in radians for normalised actions in [-1, 1] (vectorised over leading axes)."""
+        return self._joint_mid + np.asarray(action, dtype=np.float64) * self._joint_half
+
+    def target_to_action(self, target: np.ndarray) -> np.ndarray:
+        """Normalised actions for joint targets in radians; the inverse of ``action_to_target``."""
+        return (np.asarray(target, dtype=np.float64) - self._joint_mid) / self._joint_half
+
+    def joint_positions(self) -> np.ndarray:
+        """The joint angles of the last step, radians, in action order."""
+        return self._state.joint_positions.copy()
+
+    # ------------------------------------------------------------------ reward terms
+    @property
+    def is_healthy(self) -> bool:
+        low, high = self._healthy_z_range
+        return low < self._state.position[2] < high
+
+    @property
+    def healthy_reward(self) -> float:
+        return float(self.is_healthy) * self._healthy_reward
+
+    @property
+    def forward_reward(self) -> float:
+        return self._forward_reward_weight * self._x_velocity
+
+    def control_cost(self, action: np.ndarray) -> float:
+        return self._ctrl_cost_weight * float(np.dot(action, action))
+
+    # ------------------------------------------------------------------ gymnasium API
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        self._sim.restore_state(self._snapshot)
+        n = self.body.n_joints
+        s = self._reset_noise_scale
+        q = np.clip(self._initial_q + self.np_random.uniform(-s, s, n), self.joint_lower, self.joint_upper)
+        dq = self.np_random.uniform(-s, s, n)
+        self.body.reset(q, dq)
+        if self.control == "position":
+            self.body.set_position_targets(q)  # hold the start pose until the first action
+        self._state = self.body.read()
+        self._obs = self._observation(self._state)
+        self._x_velocity = 0.0
+        self._ctrl_cost = 0.0
+        if self.render_mode == "human":
+            self.render()
+        return self._obs.copy(), self._info(physics_error=False)
+
+    def step(self, action):
+        action = self._checked_action(action)
+        x_before = self._state.position[0]
+        if self.control == "position":
+            self.body.set_position_targets(self._joint_mid + action * self._joint_half)
+        else:
+            self.body.set_torques(action * self.body.torque_limits)
+        if self._assist is not None:
+            self._sim.client.applyExternalTorque(
+                self.body.body_id,
+                -1,
+                self._assist.torque(self._state.orientation, self._state.angular_velocity),
+                self._sim.client.WORLD_FRAME,
+            )
+        self._sim.step()
+        state = self.body.read()
+
+        if not _finite_state(state):
+            # Keep the last good state and observation; end the episode instead of returning NaNs.
+            info = self._info(physics_error=True)
+            return self._obs.copy(), 0.0, True, False, info
+
+        self._state = state
+        self._x_velocity = (state.position[0] - x_before) / self.dt
+        self._ctrl_cost = self.control_cost(action)
+        self._obs = self._observation(state)
+        reward = self.forward_reward - self._ctrl_cost + self.healthy_reward
+        terminated = self._terminate_when_unhealthy and not self.is_healthy
+        if self.render_mode == "human":
+            self.render()
+        return self._obs.copy(), reward, terminated, False, self._info(physics_error=False)
+
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() was called without a render_mode; pass render_mode='rgb_array' to make().")
+            return None
+        c = self._sim.client
+        target = self._state.position
+        if self.render_mode == "human":
+            c.resetDebugVisualizerCamera(2.5, 60.0, -15.0, target)
+            return None
+        view = c.computeViewMatrixFromYawPitchRoll(
+            cameraTargetPosition=target, distance=3.0, yaw=60.0, pitch=-15.0, roll=0.0, upAxisIndex=2
+        )
+        proj = c.computeProjectionMatrixFOV(fov=60.0, aspect=self.width / self.height, nearVal=0.1, farVal=50.0)
+        _, _, rgba, _, _ = c.getCameraImage(
+            self.width, self.height, view, proj, renderer=c.ER_TINY_RENDERER, flags=c.ER_NO_SEGMENTATION_MASK
+        )
+        return np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)[:, :, :3].copy()
+
+    def close(self) -> None:
+        self._sim.close()
+
+    # ------------------------------------------------------------------ internals
+    def _checked_action(self, action) -> np.ndarray:
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != self.action_space.shape:
+            raise ValueError(f"action must have shape {self.action_space.shape}, got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"action must be finite, got {a.tolist()}")
+        return np.clip(a, -1.0, 1.0)
+
+    def _observation(self, s: BodyState) -> np.ndarray:
+        roll, pitch, yaw = euler_from_quaternion(s.orientation)
+        torso = (s.position[2], roll, pitch, yaw, *s.linear_velocity, *s.angular_velocity)
+        tail = (float(s.left_contact), float(s.right_contact), s.head_forward, s.head_lateral)
+        return np.concatenate(
+            (
+                torso,
+                (s.joint_positions - self._joint_mid) / self._joint_half,
+                s.joint_velocities * JOINT_VELOCITY_SCALE,
+                tail,
+            )
+        ).astype(np.float32)
+
+    def _info(self, physics_error: bool) -> dict[str, Any]:
+        s = self._state
+        return {
+            "x_position": s.position[0],
+            "y_position": s.position[1],
+            "x_velocity": self._x_velocity,
+            "torso_z": s.position[2],
+            "forward_reward": self.forward_reward,
+            "ctrl_cost": self._ctrl_cost,
+            "healthy_reward": self.healthy_reward,
+            "left_foot_contact": s.left_contact,
+            "right_foot_contact": s.right_contact,
+            "mechanical_power": float(np.abs(s.joint_torques * s.joint_velocities).sum()),
+            "physics_error": physics_error,
+        }
+
+
+def _finite_state(s: BodyState) -> bool:
+    values = (*s.position, *s.orientation, *s.linear_velocity, *s.angular_velocity)
+    if not all(math.isfinite(v) for v in values):
+        return False
+    if not (np.all(np.isfinite(s.joint_positions)) and np.all(np.isfinite(s.joint_velocities))):
+        return False
+    return max(abs(v) for v in s.linear_velocity) < _MAX_SPEED
+
+
+def _check_arguments(
+    model, control, ground_friction, foot_friction, frame_skip, physics_hz, forward_reward_weight,
+    ctrl_cost_weight, healthy_reward, healthy_z_range, reset_noise_scale, render_mode, width, height,
+) -> None:  # fmt: skip
+    """Raise ValueError naming the first bad constructor argument and what is allowed."""
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {sorted(MODELS)}, got {model!r}")
+    if control not in CONTROL_MODES:
+        raise ValueError(f"control must be one of {list(CONTROL_MODES)}, got {control!r}")
+    for name, value in (("ground_friction", ground_friction), ("foot_friction", foot_friction)):
+        if not _is_real(value) or not math.isfinite(value) or value < 0:
+            raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+    if isinstance(frame_skip, bool) or not isinstance(frame_skip, (int, np.integer)) or frame_skip < 1:
+        raise ValueError(f"frame_skip must be an integer >= 1, got {frame_skip!r}")
+    if not _is_real(physics_hz) or not math.isfinite(physics_hz) or physics_hz <= 0:
+        raise ValueError(f"physics_hz must be a finite number > 0, got {physics_hz!r}")
+    for name, value in (
+        ("forward_reward_weight", forward_reward_weight),
+        ("ctrl_cost_weight", ctrl_cost_weight),
+        ("healthy_reward", healthy_reward),
+    ):
+        if not _is_real(value) or not math.isfinite(value):
+            raise ValueError(f"{name} must be a finite number, got {value!r}")
+    if ctrl_cost_weight < 0:
+        raise ValueError(f"ctrl_cost_weight must be >= 0, got {ctrl_cost_weight!r}")
+    try:
+        low, high = (float(v) for v in healthy_z_range)
+    except (TypeError, ValueError):
+        raise ValueError(f"healthy_z_range must be a pair (low, high), got {healthy_z_range!r}") from None
+    if not (math.isfinite(low) and math.isfinite(high) and low < high):
+        raise ValueError(f"healthy_z_range must be finite with low < high, got {healthy_z_range!r}")
+    if not _is_real(reset_noise_scale) or not math.isfinite(reset_noise_scale) or reset_noise_scale < 0:
+        raise ValueError(f"reset_noise_scale must be a finite number >= 0, got {reset_noise_scale!r}")
+    if render_mode is not None and render_mode not in HumanoidWalkEnv.metadata["render_modes"]:
+        raise ValueError(
+            f"render_mode must be None or one of {HumanoidWalkEnv.metadata['render_modes']}, got {render_mode!r}"
+        )
+    for name, value in (("width", width), ("height", height)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+            raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+
+
+def _is_real(value) -> bool:
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
