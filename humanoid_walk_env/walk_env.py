@@ -203,7 +203,7 @@ class HumanoidWalkEnv(gym.Env):
         self._joint_half = 0.5 * (self.joint_upper - self.joint_lower)
         self.total_mass = self.body.total_mass
         self.dt = self._sim.dt
-        self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt))}
+        self.metadata = {**self.metadata, "render_fps": round(1.0 / self.dt)}
 
         self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, (len(self.observation_names),), dtype=np.float32)
