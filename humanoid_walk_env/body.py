@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 from dataclasses import dataclass
@@ -103,14 +104,13 @@ class Humanoid:
         self.torque_limits = np.asarray([torque_limit(n) for n in names], dtype=np.float64)
         self.left_foot = self.link_index["left_foot"]
         self.right_foot = self.link_index["right_foot"]
-        self.total_mass = float(
-            sum(client.getDynamicsInfo(self.body_id, j)[0] for j in range(-1, client.getNumJoints(self.body_id)))
-        )
+        links = range(-1, client.getNumJoints(self.body_id))
+        self.total_mass = float(sum(client.getDynamicsInfo(self.body_id, j)[0] for j in links))
         for foot in (self.left_foot, self.right_foot):
             client.changeDynamics(self.body_id, foot, lateralFriction=float(foot_friction))
 
         # The assets stand with the feet 0.15-0.23 m in the air; start with the lowest point on the ground.
-        lowest = min(client.getAABB(self.body_id, j)[0][2] for j in range(-1, client.getNumJoints(self.body_id)))
+        lowest = min(client.getAABB(self.body_id, j)[0][2] for j in links)
         base_z = client.getBasePositionAndOrientation(self.body_id)[0][2]
         self.start_position = (0.0, 0.0, base_z - lowest + 0.002)
         client.resetBasePositionAndOrientation(self.body_id, self.start_position, (0.0, 0.0, 0.0, 1.0))
@@ -123,6 +123,21 @@ class Humanoid:
         self._forces = self.torque_limits.tolist()
         self._pgains = [POSITION_GAIN] * n
         self._vgains = [VELOCITY_GAIN] * n
+
+        # The hot path calls pybullet's functions bound once: BulletClient builds a new partial on
+        # every attribute access, which costs more than some of the calls themselves.
+        cid, b = client._client, self.body_id
+        self._get_base = functools.partial(pybullet.getBasePositionAndOrientation, b, physicsClientId=cid)
+        self._get_velocity = functools.partial(pybullet.getBaseVelocity, b, physicsClientId=cid)
+        self._get_joints = functools.partial(pybullet.getJointStates, b, ids, physicsClientId=cid)
+        self._get_feet = functools.partial(
+            pybullet.getLinkStates, b, [self.left_foot, self.right_foot], physicsClientId=cid
+        )
+        self._get_contacts = functools.partial(
+            pybullet.getContactPoints, bodyA=b, bodyB=ground_id, physicsClientId=cid
+        )
+        self._motor_array = functools.partial(pybullet.setJointMotorControlArray, b, ids, physicsClientId=cid)
+        self._external_torque = functools.partial(pybullet.applyExternalTorque, b, -1, physicsClientId=cid)
 
     @property
     def n_joints(self) -> int:
@@ -138,9 +153,7 @@ class Humanoid:
 
     def set_position_targets(self, targets: np.ndarray) -> None:
         """Drive every joint toward ``targets`` (radians) with position motors of bounded force."""
-        self.client.setJointMotorControlArray(
-            self.body_id,
-            self.joint_ids,
+        self._motor_array(
             pybullet.POSITION_CONTROL,
             targetPositions=targets.tolist(),
             forces=self._forces,
@@ -150,22 +163,23 @@ class Humanoid:
 
     def set_torques(self, torques: np.ndarray) -> None:
         """Apply joint torques (N*m) for the next ``stepSimulation`` call."""
-        self.client.setJointMotorControlArray(
-            self.body_id, self.joint_ids, pybullet.TORQUE_CONTROL, forces=torques.tolist()
-        )
+        self._motor_array(pybullet.TORQUE_CONTROL, forces=torques.tolist())
+
+    def apply_base_torque(self, torque: tuple[float, float, float]) -> None:
+        """Apply an external torque (world frame) to the torso for the next ``stepSimulation`` call."""
+        self._external_torque(torque, pybullet.WORLD_FRAME)
 
     def read(self) -> BodyState:
         """Read the whole state with as few client calls as the API allows (this is the hot path)."""
-        c, b = self.client, self.body_id
-        pos, orn = c.getBasePositionAndOrientation(b)
-        lin, ang = c.getBaseVelocity(b)
-        joints = c.getJointStates(b, self.joint_ids)
+        pos, orn = self._get_base()
+        lin, ang = self._get_velocity()
+        joints = self._get_joints()
         q = np.fromiter((s[0] for s in joints), dtype=np.float64, count=len(joints))
         dq = np.fromiter((s[1] for s in joints), dtype=np.float64, count=len(joints))
         tau = np.fromiter((s[3] for s in joints), dtype=np.float64, count=len(joints))
 
         left = right = False
-        for point in c.getContactPoints(bodyA=b, bodyB=self.ground_id):
+        for point in self._get_contacts():
             # Bullet also reports near-contacts with zero force: a foot touches only when pushed.
             if point[9] > 0.0:
                 if point[3] == self.left_foot:
@@ -173,7 +187,7 @@ class Humanoid:
                 elif point[3] == self.right_foot:
                     right = True
 
-        feet = c.getLinkStates(b, [self.left_foot, self.right_foot])
+        feet = self._get_feet()
         fx = 0.5 * (feet[0][0][0] + feet[1][0][0])
         fy = 0.5 * (feet[0][0][1] + feet[1][0][1])
         x, y, z, w = orn

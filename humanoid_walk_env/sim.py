@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import pybullet
 import pybullet_data
 from pybullet_utils.bullet_client import BulletClient
@@ -32,6 +34,8 @@ class Simulation:
         )
         if gui:
             self.client.configureDebugVisualizer(pybullet.COV_ENABLE_GUI, 0)
+        # Bound once: BulletClient builds a new partial on every attribute access (hot path).
+        self._step = functools.partial(pybullet.stepSimulation, physicsClientId=self.client._client)
         self.ground_id = -1
 
     @property
@@ -47,7 +51,7 @@ class Simulation:
 
     def step(self) -> None:
         """Advance one control step (``frame_skip`` physics steps)."""
-        self.client.stepSimulation()
+        self._step()
 
     def save_state(self) -> int:
         return self.client.saveState()

@@ -273,24 +273,21 @@ class HumanoidWalkEnv(gym.Env):
         else:
             self.body.set_torques(action * self.body.torque_limits)
         if self._assist is not None:
-            self._sim.client.applyExternalTorque(
-                self.body.body_id,
-                -1,
-                self._assist.torque(self._state.orientation, self._state.angular_velocity),
-                self._sim.client.WORLD_FRAME,
-            )
+            # The aid acts on the state read at the end of the last step: no second read.
+            self.body.apply_base_torque(self._assist.torque(self._state.orientation, self._state.angular_velocity))
         self._sim.step()
         state = self.body.read()
+        obs = self._observation(state)
 
-        if not _finite_state(state):
+        if not _finite_state(state, obs):
             # Keep the last good state and observation; end the episode instead of returning NaNs.
             info = self._info(physics_error=True)
             return self._obs.copy(), 0.0, True, False, info
 
         self._state = state
         self._x_velocity = (state.position[0] - x_before) / self.dt
-        self._ctrl_cost = self.control_cost(action)
-        self._obs = self._observation(state)
+        self._ctrl_cost = self.control_cost(action) if self._ctrl_cost_weight else 0.0
+        self._obs = obs
         reward = self.forward_reward - self._ctrl_cost + self.healthy_reward
         terminated = self._terminate_when_unhealthy and not self.is_healthy
         if self.render_mode == "human":
@@ -328,17 +325,16 @@ class HumanoidWalkEnv(gym.Env):
         return np.clip(a, -1.0, 1.0)
 
     def _observation(self, s: BodyState) -> np.ndarray:
-        roll, pitch, yaw = euler_from_quaternion(s.orientation)
-        torso = (s.position[2], roll, pitch, yaw, *s.linear_velocity, *s.angular_velocity)
-        tail = (float(s.left_contact), float(s.right_contact), s.head_forward, s.head_lateral)
-        return np.concatenate(
-            (
-                torso,
-                (s.joint_positions - self._joint_mid) / self._joint_half,
-                s.joint_velocities * JOINT_VELOCITY_SCALE,
-                tail,
-            )
-        ).astype(np.float32)
+        n = self.body.n_joints
+        out = np.empty(len(self.observation_names), dtype=np.float32)
+        out[0] = s.position[2]
+        out[1:4] = euler_from_quaternion(s.orientation)
+        out[4:7] = s.linear_velocity
+        out[7:10] = s.angular_velocity
+        out[10 : 10 + n] = (s.joint_positions - self._joint_mid) / self._joint_half
+        out[10 + n : 10 + 2 * n] = s.joint_velocities * JOINT_VELOCITY_SCALE
+        out[10 + 2 * n :] = (float(s.left_contact), float(s.right_contact), s.head_forward, s.head_lateral)
+        return out
 
     def _info(self, physics_error: bool) -> dict[str, Any]:
         s = self._state
@@ -357,13 +353,13 @@ class HumanoidWalkEnv(gym.Env):
         }
 
 
-def _finite_state(s: BodyState) -> bool:
-    values = (*s.position, *s.orientation, *s.linear_velocity, *s.angular_velocity)
-    if not all(math.isfinite(v) for v in values):
+def _finite_state(s: BodyState, obs: np.ndarray) -> bool:
+    """True unless the solver blew up. The observation holds every read value but x and y."""
+    # A sum is finite only if every term is (and float32 overflow shows up here as inf too).
+    if not (math.isfinite(float(obs.sum())) and math.isfinite(s.position[0] + s.position[1])):
         return False
-    if not (np.all(np.isfinite(s.joint_positions)) and np.all(np.isfinite(s.joint_velocities))):
-        return False
-    return max(abs(v) for v in s.linear_velocity) < _MAX_SPEED
+    vx, vy, vz = s.linear_velocity
+    return abs(vx) < _MAX_SPEED and abs(vy) < _MAX_SPEED and abs(vz) < _MAX_SPEED
 
 
 def _check_arguments(

@@ -1,0 +1,131 @@
+"""env.step() per second of HumanoidWalkEnv beside a bare PyBullet loop on the same body.
+
+The bare loop is this engine's speed limit for the task: it loads the same MJCF and plane, steps
+with the same frame skip (one stepSimulation of ``frame_skip`` sub-steps), sends the same motor
+command and reads the same state (base pose and velocity, joint states, foot contacts, foot
+links) with raw pybullet calls, and does nothing else. Peers, when installed, run in the same
+process: PyBullet's HumanoidBulletEnv-v0 (pybullet_envs) and Gymnasium's MuJoCo Humanoid-v5.
+Rates are compared as ratios measured in one run, since the machines are shared and noisy.
+
+    python benchmarks/env_speed.py [--steps 3000] [--repeats 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import gymnasium as gym
+import numpy as np
+import pybullet
+import pybullet_data
+
+import humanoid_walk_env  # noqa: F401  (registers the env ids)
+from humanoid_walk_env.body import MODELS, POSITION_GAIN, VELOCITY_GAIN, torque_limit
+
+
+def bare_loop_rate(control: str, steps: int, frame_skip: int = 4, physics_hz: float = 240.0) -> float:
+    cid = pybullet.connect(pybullet.DIRECT)
+    pybullet.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=cid)
+    pybullet.setGravity(0, 0, -9.81, physicsClientId=cid)
+    pybullet.setPhysicsEngineParameter(
+        fixedTimeStep=frame_skip / physics_hz, numSubSteps=frame_skip, physicsClientId=cid
+    )
+    plane = pybullet.loadURDF("plane.urdf", physicsClientId=cid)
+    body = pybullet.loadMJCF(MODELS["humanoid17"], physicsClientId=cid)[0]
+    ids, names, mids = [], [], []
+    for j in range(pybullet.getNumJoints(body, physicsClientId=cid)):
+        info = pybullet.getJointInfo(body, j, physicsClientId=cid)
+        if info[2] == pybullet.JOINT_REVOLUTE:
+            ids.append(j)
+            names.append(info[1].decode())
+            mids.append(0.5 * (info[8] + info[9]))  # the target of a zero action
+        if info[12] == b"left_foot":
+            left = j
+        if info[12] == b"right_foot":
+            right = j
+    n = len(ids)
+    forces = [torque_limit(name) for name in names]
+    start_z = gym.make("HumanoidWalk-v0").unwrapped.body.start_position[2]
+    pybullet.resetBasePositionAndOrientation(body, (0, 0, start_z), (0, 0, 0, 1), physicsClientId=cid)
+    pybullet.setJointMotorControlArray(
+        body, ids, pybullet.VELOCITY_CONTROL, forces=[0.0] * n, physicsClientId=cid
+    )
+    start = pybullet.saveState(physicsClientId=cid)
+    targets = mids
+    t0 = time.perf_counter()
+    for i in range(steps):
+        if control == "position":
+            pybullet.setJointMotorControlArray(
+                body, ids, pybullet.POSITION_CONTROL, targetPositions=targets, forces=forces,
+                positionGains=[POSITION_GAIN] * n, velocityGains=[VELOCITY_GAIN] * n, physicsClientId=cid,
+            )  # fmt: skip
+        else:
+            pybullet.setJointMotorControlArray(
+                body, ids, pybullet.TORQUE_CONTROL, forces=[0.0] * n, physicsClientId=cid
+            )
+        pybullet.stepSimulation(physicsClientId=cid)
+        z = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)[0][2]
+        pybullet.getBaseVelocity(body, physicsClientId=cid)
+        pybullet.getJointStates(body, ids, physicsClientId=cid)
+        pybullet.getContactPoints(bodyA=body, bodyB=plane, physicsClientId=cid)
+        pybullet.getLinkStates(body, [left, right], physicsClientId=cid)
+        if z < 0.8 or i % 1000 == 999:  # the env's episode end: fallen, or the time limit
+            pybullet.restoreState(start, physicsClientId=cid)
+    rate = steps / (time.perf_counter() - t0)
+    pybullet.disconnect(cid)
+    return rate
+
+
+def env_rate(env: gym.Env, steps: int, action: np.ndarray | None = None) -> float:
+    env.reset(seed=0)
+    a = np.zeros(env.action_space.shape, dtype=np.float32) if action is None else action
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        _, _, terminated, truncated, _ = env.step(a)
+        if terminated or truncated:
+            env.reset()
+    rate = steps / (time.perf_counter() - t0)
+    env.close()
+    return rate
+
+
+def peers(steps: int) -> dict[str, float]:
+    out: dict[str, float] = {}
+    try:
+        import pybullet_envs  # noqa: F401  (registers HumanoidBulletEnv-v0 with old gym only)
+
+        out["HumanoidBulletEnv-v0"] = env_rate(gym.make("HumanoidBulletEnv-v0"), steps)
+    except Exception as exc:  # not installable with gymnasium 1.x here; say so instead of failing
+        print(f"  (HumanoidBulletEnv-v0 not measured: {type(exc).__name__}: {exc})")
+    try:
+        out["MuJoCo Humanoid-v5"] = env_rate(gym.make("Humanoid-v5"), steps)
+    except Exception as exc:
+        print(f"  (MuJoCo Humanoid-v5 not measured: {type(exc).__name__}: {exc})")
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--steps", type=int, default=3000)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    print(f"control steps/s, best of {args.repeats} runs of {args.steps} steps (frame skip 4, 240 Hz)")
+    for control in ("position", "torque"):
+        bare = max(bare_loop_rate(control, args.steps) for _ in range(args.repeats))
+        plain = max(
+            env_rate(gym.make("HumanoidWalk-v0", control=control).unwrapped, args.steps)
+            for _ in range(args.repeats)
+        )
+        aided = max(
+            env_rate(gym.make("HumanoidWalk-v0", control=control, balance_assist=True).unwrapped, args.steps)
+            for _ in range(args.repeats)
+        )
+        print(f"{control:9s} bare loop {bare:7.0f} | env {plain:7.0f} ({plain / bare:.2f} of bare)"
+              f" | env + balance aid {aided:7.0f} ({aided / bare:.2f})")  # fmt: skip
+    for name, rate in peers(args.steps).items():
+        print(f"peer      {name:22s} {rate:7.0f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,39 @@
+"""Discrete-action wrappers for HumanoidWalkEnv and the paper's discrete gait state."""
+
+from humanoid_walk_env.wrappers.discrete_state import (
+    BOTH_FEET,
+    LEFT_FOOT,
+    NO_FOOT,
+    RIGHT_FOOT,
+    GaitStateEncoder,
+    foot_contact_class,
+    head_class,
+    phase_bin,
+)
+from humanoid_walk_env.wrappers.joint_delta_actions import JointDeltaActions
+from humanoid_walk_env.wrappers.posture_actions import PostureActions
+from humanoid_walk_env.wrappers.scaled_controller_actions import (
+    PHASE_NAME,
+    SAGITTAL_LEG_JOINTS,
+    JointController,
+    ScaledControllerActions,
+)
+from humanoid_walk_env.wrappers.target_stepper import TargetStepper
+
+__all__ = [
+    "BOTH_FEET",
+    "LEFT_FOOT",
+    "NO_FOOT",
+    "PHASE_NAME",
+    "RIGHT_FOOT",
+    "SAGITTAL_LEG_JOINTS",
+    "GaitStateEncoder",
+    "JointController",
+    "JointDeltaActions",
+    "PostureActions",
+    "ScaledControllerActions",
+    "TargetStepper",
+    "foot_contact_class",
+    "head_class",
+    "phase_bin",
+]
