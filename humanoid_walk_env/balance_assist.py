@@ -9,18 +9,20 @@ the prototype (shared/design/findings.md), while this torque leaves translation 
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Callable
 
 import pybullet
 from pybullet_utils.bullet_client import BulletClient
 
 
 class BalanceAssist:
-    """PD torque on the torso, in the world frame, recomputed every control step and held over its physics steps.
+    """PD torque on the torso, in the world frame, recomputed before every physics step.
 
-    The prototype recomputed it at every 240 Hz physics step; holding it over the 4 physics steps of
-    a 60 Hz control step stood the passive body just as well (torso z 1.218 m after 1,000 steps in
-    both) and costs one Python round trip per control step instead of four.
+    It must run at the physics rate: held over the four physics steps of a 60 Hz control step, the
+    damping term overshoots whenever the legs carry little of the body's inertia (a crouch with
+    the feet unloaded), and the body was flung metres into the air; recomputed at 240 Hz, it held.
 
     roll/pitch: ``tau = kp * (up x z_hat) - kd * omega``; yaw: ``tau_z = -kp_yaw * yaw - kd_yaw * omega_z``.
 
@@ -50,8 +52,15 @@ class BalanceAssist:
             -self.kp_yaw * yaw - self.kd_yaw * wz,
         )
 
-    def apply(self, client: BulletClient, body_id: int) -> None:
-        """Read the torso's state and apply the aid for the coming control step."""
-        _, orn = client.getBasePositionAndOrientation(body_id)
-        _, ang = client.getBaseVelocity(body_id)
-        client.applyExternalTorque(body_id, -1, self.torque(orn, ang), pybullet.WORLD_FRAME)
+    def hook(self, client: BulletClient, body_id: int) -> Callable[[], None]:
+        """A function that reads the torso's state and applies the aid for the coming physics step."""
+        cid = client._client
+        get_base = functools.partial(pybullet.getBasePositionAndOrientation, body_id, physicsClientId=cid)
+        get_velocity = functools.partial(pybullet.getBaseVelocity, body_id, physicsClientId=cid)
+        apply = functools.partial(pybullet.applyExternalTorque, body_id, -1, physicsClientId=cid)
+        torque, world = self.torque, pybullet.WORLD_FRAME
+
+        def apply_aid() -> None:
+            apply(torque(get_base()[1], get_velocity()[1]), world)
+
+        return apply_aid

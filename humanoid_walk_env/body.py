@@ -137,7 +137,6 @@ class Humanoid:
             pybullet.getContactPoints, bodyA=b, bodyB=ground_id, physicsClientId=cid
         )
         self._motor_array = functools.partial(pybullet.setJointMotorControlArray, b, ids, physicsClientId=cid)
-        self._external_torque = functools.partial(pybullet.applyExternalTorque, b, -1, physicsClientId=cid)
 
     @property
     def n_joints(self) -> int:
@@ -164,10 +163,6 @@ class Humanoid:
     def set_torques(self, torques: np.ndarray) -> None:
         """Apply joint torques (N*m) for the next ``stepSimulation`` call."""
         self._motor_array(pybullet.TORQUE_CONTROL, forces=torques.tolist())
-
-    def apply_base_torque(self, torque: tuple[float, float, float]) -> None:
-        """Apply an external torque (world frame) to the torso for the next ``stepSimulation`` call."""
-        self._external_torque(torque, pybullet.WORLD_FRAME)
 
     def read(self) -> BodyState:
         """Read the whole state with as few client calls as the API allows (this is the hot path)."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 
 import pybullet
 import pybullet_data
@@ -12,25 +13,35 @@ from pybullet_utils.bullet_client import BulletClient
 class Simulation:
     """Owns one ``BulletClient`` so that envs in one process (or in subprocesses) never share physics.
 
-    The physics runs at ``physics_hz``; a control step is ``frame_skip`` physics steps, taken by one
-    ``stepSimulation`` call with ``numSubSteps = frame_skip``. Bullet then runs exactly the same
-    1/physics_hz steps a manual loop would, and a TORQUE_CONTROL command or an external torque
-    (both cleared after every ``stepSimulation``) holds for the whole control step without being
-    resent: one Python round trip per control step instead of ``frame_skip``.
+    The physics runs at ``physics_hz``; a control step is ``frame_skip`` physics steps. By default
+    one ``stepSimulation`` call with ``numSubSteps = frame_skip`` takes them: Bullet runs exactly
+    the same 1/physics_hz steps a manual loop would, and a TORQUE_CONTROL command (cleared after
+    every ``stepSimulation``) holds for the whole control step: one Python round trip per control
+    step instead of ``frame_skip``. With ``manual_substeps`` each call is one physics step and
+    ``step`` runs a hook before each, for feedback that must be recomputed at the physics rate:
+    the balance aid held over a whole 60 Hz control step flung a crouching body into the air,
+    recomputed at 240 Hz it held it.
 
     :param physics_hz: physics steps per simulated second.
     :param frame_skip: physics steps per control step.
+    :param manual_substeps: one physics step per ``stepSimulation`` call, with a hook before each.
     :param gui: open PyBullet's GUI (needs a display) instead of the headless DIRECT mode.
     """
 
-    def __init__(self, physics_hz: float, frame_skip: int, gui: bool = False) -> None:
+    def __init__(self, physics_hz: float, frame_skip: int, manual_substeps: bool = False, gui: bool = False) -> None:
         self.physics_hz = float(physics_hz)
         self.frame_skip = int(frame_skip)
+        self.manual_substeps = bool(manual_substeps)
         self.client: BulletClient | None = BulletClient(pybullet.GUI if gui else pybullet.DIRECT)
         self.client.setAdditionalSearchPath(pybullet_data.getDataPath())
         self.client.setGravity(0.0, 0.0, -9.81)
+        calls = self.frame_skip if self.manual_substeps else 1
         self.client.setPhysicsEngineParameter(
-            fixedTimeStep=self.frame_skip / self.physics_hz, numSubSteps=self.frame_skip
+            fixedTimeStep=self.frame_skip / (self.physics_hz * calls),
+            numSubSteps=self.frame_skip // calls,
+            # Without it the broadphase orders contact pairs by memory address, so two clients
+            # in one process (or one client over time) can diverge from the same state.
+            deterministicOverlappingPairs=1,
         )
         if gui:
             self.client.configureDebugVisualizer(pybullet.COV_ENABLE_GUI, 0)
@@ -49,9 +60,19 @@ class Simulation:
         self.client.changeDynamics(self.ground_id, -1, lateralFriction=float(friction))
         return self.ground_id
 
-    def step(self) -> None:
-        """Advance one control step (``frame_skip`` physics steps)."""
-        self._step()
+    def step(self, before_substep: Callable[[], None] | None = None) -> None:
+        """Advance one control step (``frame_skip`` physics steps).
+
+        :param before_substep: with ``manual_substeps``, called before every physics step.
+        """
+        if self.manual_substeps:
+            step = self._step
+            for _ in range(self.frame_skip):
+                if before_substep is not None:
+                    before_substep()
+                step()
+        else:
+            self._step()
 
     def save_state(self) -> int:
         return self.client.saveState()

@@ -34,8 +34,8 @@ _TORSO_NAMES = (
 _TAIL_NAMES = ("left_foot_contact", "right_foot_contact", "head_forward", "head_lateral")
 # Joint velocities are scaled into roughly [-1, 1] for learners; the scale is part of the contract.
 JOINT_VELOCITY_SCALE = 0.1
-# A state past these bounds means the solver blew up, not that the humanoid moves fast.
-_MAX_SPEED = 100.0
+# A torso faster than this (m/s) means the solver blew up: no humanoid runs or falls this fast.
+_MAX_SPEED = 50.0
 
 
 class HumanoidWalkEnv(gym.Env):
@@ -183,10 +183,25 @@ class HumanoidWalkEnv(gym.Env):
         self.render_mode = render_mode
         self.width, self.height = int(width), int(height)
 
-        self._sim = Simulation(physics_hz, int(frame_skip), gui=render_mode == "human")
+        # The aid is feedback at the physics rate, so only the aided env steps physics step by step.
+        self._sim = Simulation(
+            physics_hz, int(frame_skip), manual_substeps=self.balance_assist, gui=render_mode == "human"
+        )
         ground = self._sim.add_ground(self.ground_friction)
         self.body = Humanoid(self._sim.client, model, ground, foot_friction=foot_friction)
-        self._assist = BalanceAssist(kp=assist_kp, kd=assist_kd) if self.balance_assist else None
+        self._before_substep = None
+        if self.balance_assist:
+            apply_aid = BalanceAssist(kp=assist_kp, kd=assist_kd).hook(self._sim.client, self.body.body_id)
+            if control == "torque":
+                # A TORQUE_CONTROL command lasts one stepSimulation call: resend it every physics step.
+                def before_substep() -> None:
+                    self.body.set_torques(self._torques)
+                    apply_aid()
+
+                self._before_substep = before_substep
+            else:
+                self._before_substep = apply_aid
+        self._torques = np.zeros(0)
 
         n = self.body.n_joints
         self.joint_names: tuple[str, ...] = self.body.joint_names
@@ -271,11 +286,9 @@ class HumanoidWalkEnv(gym.Env):
         if self.control == "position":
             self.body.set_position_targets(self._joint_mid + action * self._joint_half)
         else:
-            self.body.set_torques(action * self.body.torque_limits)
-        if self._assist is not None:
-            # The aid acts on the state read at the end of the last step: no second read.
-            self.body.apply_base_torque(self._assist.torque(self._state.orientation, self._state.angular_velocity))
-        self._sim.step()
+            self._torques = action * self.body.torque_limits
+            self.body.set_torques(self._torques)
+        self._sim.step(self._before_substep)
         state = self.body.read()
         obs = self._observation(state)
 
