@@ -4,7 +4,8 @@ The bare loop is this engine's speed limit for the task: it loads the same MJCF 
 with the same frame skip (one stepSimulation of ``frame_skip`` sub-steps), sends the same motor
 command and reads the same state (base pose and velocity, joint states, foot contacts, foot
 links) with raw pybullet calls, and does nothing else. Peers, when installed, run in the same
-process: PyBullet's HumanoidBulletEnv-v0 (pybullet_envs) and Gymnasium's MuJoCo Humanoid-v5.
+process: PyBullet's HumanoidBulletEnv-v0 (pybullet_envs) and Gymnasium's MuJoCo Humanoid-v5
+(``pip install -e ".[bench]"`` brings mujoco).
 Rates are compared as ratios measured in one run, since the machines are shared and noisy.
 
     python benchmarks/env_speed.py [--steps 3000] [--repeats 3]
@@ -90,13 +91,53 @@ def env_rate(env: gym.Env, steps: int, action: np.ndarray | None = None) -> floa
     return rate
 
 
+class _OldGymStep:
+    """Adapts an old-gym env (step returns 4 values) to ``env_rate``'s 5-value loop."""
+
+    def __init__(self, env) -> None:
+        self.env, self.action_space = env, env.action_space
+
+    def reset(self, seed=None):
+        return self.env.reset(), {}
+
+    def step(self, action):
+        obs, reward, done, info = self.env.step(action)
+        return obs, reward, done, False, info
+
+    def close(self) -> None:
+        self.env.close()
+
+
+def _humanoid_bullet_env():
+    """PyBullet's own HumanoidBulletEnv-v0, which ships inside the pybullet wheel but is written for
+    the old ``gym`` package. It only needs ``gym.Env``/``spaces``/``utils`` and ``pkg_resources``'s
+    ``parse_version``: alias them to gymnasium and packaging, and import the module without running
+    ``pybullet_envs/__init__.py`` (which registers into old gym's registry)."""
+    import os
+    import sys
+    import types
+
+    import gymnasium.spaces
+    import gymnasium.utils
+    from packaging.version import parse
+
+    sys.modules.setdefault("gym", gymnasium)
+    sys.modules.setdefault("gym.spaces", gymnasium.spaces)
+    sys.modules.setdefault("gym.utils", gymnasium.utils)
+    sys.modules.setdefault("pkg_resources", types.SimpleNamespace(parse_version=parse))
+    package = types.ModuleType("pybullet_envs")
+    package.__path__ = [os.path.join(os.path.dirname(pybullet.__file__), "pybullet_envs")]
+    sys.modules.setdefault("pybullet_envs", package)
+    from pybullet_envs.gym_locomotion_envs import HumanoidBulletEnv
+
+    return _OldGymStep(HumanoidBulletEnv())
+
+
 def peers(steps: int) -> dict[str, float]:
     out: dict[str, float] = {}
     try:
-        import pybullet_envs  # noqa: F401  (registers HumanoidBulletEnv-v0 with old gym only)
-
-        out["HumanoidBulletEnv-v0"] = env_rate(gym.make("HumanoidBulletEnv-v0"), steps)
-    except Exception as exc:  # not installable with gymnasium 1.x here; say so instead of failing
+        out["HumanoidBulletEnv-v0"] = env_rate(_humanoid_bullet_env(), steps)
+    except Exception as exc:  # say so instead of failing: the rest of the table still stands
         print(f"  (HumanoidBulletEnv-v0 not measured: {type(exc).__name__}: {exc})")
     try:
         out["MuJoCo Humanoid-v5"] = env_rate(gym.make("Humanoid-v5"), steps)
@@ -124,7 +165,7 @@ def main() -> None:
         print(f"{control:9s} bare loop {bare:7.0f} | env {plain:7.0f} ({plain / bare:.2f} of bare)"
               f" | env + balance aid {aided:7.0f} ({aided / bare:.2f})")  # fmt: skip
     for name, rate in peers(args.steps).items():
-        print(f"peer      {name:22s} {rate:7.0f}")
+        print(f"peer      {name:22s} {rate:7.0f} (zero action, resets on its own episode end)")
 
 
 if __name__ == "__main__":

@@ -168,10 +168,8 @@ class Humanoid:
         """Read the whole state with as few client calls as the API allows (this is the hot path)."""
         pos, orn = self._get_base()
         lin, ang = self._get_velocity()
-        joints = self._get_joints()
-        q = np.fromiter((s[0] for s in joints), dtype=np.float64, count=len(joints))
-        dq = np.fromiter((s[1] for s in joints), dtype=np.float64, count=len(joints))
-        tau = np.fromiter((s[3] for s in joints), dtype=np.float64, count=len(joints))
+        q, dq, _, tau = zip(*self._get_joints())  # (angle, velocity, reaction forces, motor torque)
+        q, dq, tau = np.array(q), np.array(dq), np.array(tau)
 
         left = right = False
         for point in self._get_contacts():

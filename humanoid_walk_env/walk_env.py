@@ -333,7 +333,9 @@ class HumanoidWalkEnv(gym.Env):
         a = np.asarray(action, dtype=np.float64)
         if a.shape != self.action_space.shape:
             raise ValueError(f"action must have shape {self.action_space.shape}, got {a.shape}")
-        if not np.all(np.isfinite(a)):
+        # One reduction on the hot path; the full check only when the sum is not finite (NaN, inf,
+        # or an overflow of huge but finite values, which are clipped like any other).
+        if not math.isfinite(a.sum()) and not np.isfinite(a).all():
             raise ValueError(f"action must be finite, got {a.tolist()}")
         return np.clip(a, -1.0, 1.0)
 

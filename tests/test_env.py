@@ -248,6 +248,7 @@ def test_bad_actions_raise_and_out_of_range_actions_are_clipped():
     bad[3] = np.inf
     with pytest.raises(ValueError, match="finite"):
         env.step(bad)
+    assert np.array_equal(_rollout_with(env, np.full(17, 1e308)), _rollout_with(env, np.ones(17)))
     first = _rollout_with(env, np.full(17, 5.0, dtype=np.float32))
     second = _rollout_with(env, np.ones(17, dtype=np.float32))
     assert np.array_equal(first, second)

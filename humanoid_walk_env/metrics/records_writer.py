@@ -42,9 +42,7 @@ def episode_scalars(record: EpisodeRecord) -> dict[str, float]:
     return {KEY_DISTANCE: record.distance, KEY_EPISODE_LENGTH: float(record.length)}
 
 
-def write_records(
-    writer: ScalarWriter, intervals: Iterable[IntervalRecord], episodes: Iterable[EpisodeRecord]
-) -> None:
+def write_records(writer: ScalarWriter, intervals: Iterable[IntervalRecord], episodes: Iterable[EpisodeRecord]) -> None:
     """Write records with the pooled control steps as the x-axis, so that agents with different
     decision intervals (and baselines that are not SB3 algorithms) line up on simulated time.
 

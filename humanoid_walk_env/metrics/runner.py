@@ -55,7 +55,10 @@ def run_policy(
     venv = env if isinstance(env, VecEnv) else DummyVecEnv([lambda: env])
     dt, mass = dt_and_mass(venv)
     metrics = WalkingMetrics(
-        dt, mass, n_envs=venv.num_envs, interval_seconds=interval_seconds,
+        dt,
+        mass,
+        n_envs=venv.num_envs,
+        interval_seconds=interval_seconds,
         count_fall_resets=count_fall_resets,
     )
     writer = SummaryWriter(log_dir) if log_dir is not None else None
@@ -68,9 +71,7 @@ def run_policy(
     steps_done = np.zeros(venv.num_envs, dtype=np.int64)
     try:
         while steps_done.min() < n_steps:
-            action, state = policy.predict(
-                obs, state=state, episode_start=episode_start, deterministic=deterministic
-            )
+            action, state = policy.predict(obs, state=state, episode_start=episode_start, deterministic=deterministic)
             obs, _, dones, infos = venv.step(action)
             intervals, episodes = metrics.update(infos, dones, reset_infos(venv))
             if writer is not None:

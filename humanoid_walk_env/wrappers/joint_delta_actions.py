@@ -16,7 +16,7 @@ from humanoid_walk_env.wrappers.target_stepper import (
 )
 
 
-class JointDeltaActions(TargetStepper):
+class JointDeltaActions(TargetStepper, gym.utils.RecordConstructorArgs):
     """Per-joint target steps.
 
     - ``flat=False``: ``MultiDiscrete([3] * n)``, entry j in {0, 1, 2} moves joint j by -delta, 0, +delta
@@ -41,6 +41,10 @@ class JointDeltaActions(TargetStepper):
         flat: bool = False,
         decision_interval: int = 1,
     ) -> None:
+        # Recorded so that gymnasium can re-create the wrapped env from its spec (check_env does).
+        gym.utils.RecordConstructorArgs.__init__(
+            self, delta=delta, joints=joints, flat=flat, decision_interval=decision_interval
+        )
         super().__init__(env, decision_interval)
         self.delta = check_positive_float("delta", delta)
         self.joint_index = joint_indices(self.joint_names, joints, "joints")

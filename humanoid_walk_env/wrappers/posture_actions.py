@@ -15,7 +15,7 @@ from humanoid_walk_env.wrappers.target_stepper import TargetStepper, check_posit
 PostureSpec = Mapping[str, float] | Sequence[float] | np.ndarray
 
 
-class PostureActions(TargetStepper):
+class PostureActions(TargetStepper, gym.utils.RecordConstructorArgs):
     """``Discrete(K)``: action k moves every joint target toward posture k by at most ``step_size``
     radians per control step, and the choice is held for ``decision_interval`` control steps.
 
@@ -39,6 +39,10 @@ class PostureActions(TargetStepper):
         step_size: float = 0.05,
         decision_interval: int = 5,
     ) -> None:
+        # Recorded so that gymnasium can re-create the wrapped env from its spec (check_env does).
+        gym.utils.RecordConstructorArgs.__init__(
+            self, postures=postures, step_size=step_size, decision_interval=decision_interval
+        )
         super().__init__(env, decision_interval)
         self.step_size = check_positive_float("step_size", step_size)
         if postures is None:
@@ -66,8 +70,7 @@ class PostureActions(TargetStepper):
                 row = np.asarray(posture, dtype=np.float64)
                 if row.shape != (n,):
                     raise ValueError(
-                        f"postures[{k}] must be a mapping joint name -> radians or {n} radians, "
-                        f"got shape {row.shape}"
+                        f"postures[{k}] must be a mapping joint name -> radians or {n} radians, got shape {row.shape}"
                     )
             if not np.all(np.isfinite(row)):
                 raise ValueError(f"postures[{k}] must be finite radians, got {row.tolist()}")

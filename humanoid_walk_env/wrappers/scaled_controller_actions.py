@@ -38,7 +38,7 @@ class JointController(Protocol):
         ...
 
 
-class ScaledControllerActions(TargetStepper):
+class ScaledControllerActions(TargetStepper, gym.utils.RecordConstructorArgs):
     """Each control step the controller proposes a change per joint; the action picks a scale for each of
     ``joints`` (the other joints take the proposal unscaled) and the targets move by scale * proposal.
 
@@ -77,6 +77,12 @@ class ScaledControllerActions(TargetStepper):
         decision_interval: int = 1,
         append_phase: bool = True,
     ) -> None:
+        # Recorded so that gymnasium can re-create the wrapped env from its spec (check_env does).
+        gym.utils.RecordConstructorArgs.__init__(
+            self, controller=controller, scales=scales, joints=joints, coordinated=coordinated,
+            cycle_steps=cycle_steps, initial_targets=initial_targets, decision_interval=decision_interval,
+            append_phase=append_phase,
+        )  # fmt: skip
         super().__init__(env, decision_interval)
         if not callable(getattr(controller, "propose", None)):
             raise ValueError(f"controller must have propose(observation, phase), got {controller!r}")
@@ -164,8 +170,6 @@ class ScaledControllerActions(TargetStepper):
         obs, reward, terminated, truncated, info = super().step(action)
         return obs, reward, terminated, truncated, {**info, PHASE_NAME: self.phase}
 
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[Any, dict[str, Any]]:
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         obs, info = super().reset(seed=seed, options=options)
         return obs, {**info, PHASE_NAME: self.phase}

@@ -79,9 +79,7 @@ class TargetStepper(gym.Wrapper):
         self._base = base
         self.targets = np.clip(np.zeros(len(self.joint_names)), self.joint_lower, self.joint_upper)
 
-    def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
-    ) -> tuple[Any, dict[str, Any]]:
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         obs, info = self.env.reset(seed=seed, options=options)
         # The env holds its start pose until the first action: start moving from there.
         self.targets = np.asarray(self._base.joint_positions(), dtype=np.float64).copy()
