@@ -160,9 +160,9 @@ class Humanoid:
             velocityGains=self._vgains,
         )
 
-    def set_torques(self, torques: np.ndarray) -> None:
-        """Apply joint torques (N*m) for the next ``stepSimulation`` call."""
-        self._motor_array(pybullet.TORQUE_CONTROL, forces=torques.tolist())
+    def set_torques(self, torques: list[float]) -> None:
+        """Apply joint torques (N*m, a list in joint order) for the next ``stepSimulation`` call only."""
+        self._motor_array(pybullet.TORQUE_CONTROL, forces=torques)
 
     def read(self) -> BodyState:
         """Read the whole state with as few client calls as the API allows (this is the hot path)."""

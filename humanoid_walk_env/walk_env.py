@@ -195,13 +195,13 @@ class HumanoidWalkEnv(gym.Env):
             if control == "torque":
                 # A TORQUE_CONTROL command lasts one stepSimulation call: resend it every physics step.
                 def before_substep() -> None:
-                    self.body.set_torques(self._torques)
+                    self.body.set_torques(self._torques)  # a list, converted once per control step
                     apply_aid()
 
                 self._before_substep = before_substep
             else:
                 self._before_substep = apply_aid
-        self._torques = np.zeros(0)
+        self._torques: list[float] = []
 
         n = self.body.n_joints
         self.joint_names: tuple[str, ...] = self.body.joint_names
@@ -286,7 +286,7 @@ class HumanoidWalkEnv(gym.Env):
         if self.control == "position":
             self.body.set_position_targets(self._joint_mid + action * self._joint_half)
         else:
-            self._torques = action * self.body.torque_limits
+            self._torques = (action * self.body.torque_limits).tolist()
             self.body.set_torques(self._torques)
         self._sim.step(self._before_substep)
         state = self.body.read()
