@@ -1,0 +1,7 @@
+"""Baselines: a random actor, the hand-coded gait (also the neural-net agent's teacher), and
+Stable-Baselines3's DQN and PPO built from one place."""
+
+from baselines.hand_coded_gait import BalanceGains, HandCodedGait
+from baselines.random_agent import RandomAgent
+
+__all__ = ["BalanceGains", "HandCodedGait", "RandomAgent"]

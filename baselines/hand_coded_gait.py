@@ -1,0 +1,166 @@
+"""HandCodedGait: the paper's fixed, hand-made walking cycle, with optional SIMBICON-style balance
+feedback; SB3's ``predict`` interface, and the per-phase command the neural-net agent imitates."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.vec_env import VecEnv
+
+from baselines._joint_space import JointSpace
+from humanoid_walk_env.gait_pattern import GaitPattern
+
+
+@dataclass(frozen=True)
+class BalanceGains:
+    """SIMBICON-style feedback gains (Yin, Loken and van de Panne, SIGGRAPH 2007).
+
+    The swing hip's target moves by ``c_d * d + c_v * v`` (d: the head's offset from the feet's
+    centroid, the observation's proxy for the centre of mass over the stance foot; v: the torso's
+    velocity), sagittally through hip_y and laterally through hip_x; the stance hip also turns the
+    torso back toward upright, ``k_torso * pitch + kd_torso * pitch rate``.
+
+    :param c_d: sagittal swing-hip gain on the offset, rad/m
+    :param c_v: sagittal swing-hip gain on the velocity, rad/(m/s)
+    :param c_d_lateral: lateral swing-hip gain on the offset, rad/m
+    :param c_v_lateral: lateral swing-hip gain on the velocity, rad/(m/s)
+    :param k_torso: stance-hip gain on the torso's pitch, rad/rad
+    :param kd_torso: stance-hip gain on the torso's pitch rate, rad/(rad/s)
+    """
+
+    c_d: float = 0.5
+    c_v: float = 0.2
+    c_d_lateral: float = 0.5
+    c_v_lateral: float = 0.2
+    k_torso: float = 1.0
+    kd_torso: float = 0.1
+
+
+_FEEDBACK_OBS = ("head_forward", "head_lateral", "torso_vx", "torso_vy", "torso_pitch", "torso_wy")
+# hip_x axes mirror each other: +y foot placement is +right_hip_x but -left_hip_x.
+_SIDES = (("right", 0.0, 1.0), ("left", 0.5, -1.0))
+
+
+class HandCodedGait:
+    """A cycle counter drives the sagittal hips, knees and ankles through :class:`GaitPattern`, open
+    loop (the left leg half a cycle behind), or with balance feedback.
+
+    ``predict`` takes one observation or a batch (a VecEnv's); ``state`` is the cycle counter of every
+    env (control steps since its episode began), reset to 0 where ``episode_start`` is True, so
+    ``evaluate_policy`` and ``run_policy`` run it per env. ``targets_at`` gives the joint command at any
+    phase and ``propose`` its change per control step: the teacher of the neural-net agent and a
+    controller for ``ScaledControllerActions``.
+
+    :param env: the env it acts in (HumanoidWalkEnv, wrapped or not, or a VecEnv of them) with its
+        Box action space in position control
+    :param cycle_steps: control steps per walking cycle; None: 1 s of simulated time (60 steps), the
+        cycle that walks (the paper used 900)
+    :param pattern: the joint trajectory's parameters
+    :param balance_feedback: add SIMBICON-style feedback from the observation
+    :param gains: the feedback's gains
+    """
+
+    def __init__(
+        self,
+        env: gym.Env | VecEnv,
+        cycle_steps: int | None = None,
+        pattern: GaitPattern | None = None,
+        balance_feedback: bool = False,
+        gains: BalanceGains | None = None,
+    ) -> None:
+        self.joints = JointSpace.of(env)
+        if cycle_steps is None:
+            cycle_steps = round(1.0 / self.joints.dt)
+        if isinstance(cycle_steps, bool) or not isinstance(cycle_steps, (int, np.integer)) or cycle_steps < 2:
+            raise ValueError(f"cycle_steps must be an integer >= 2 control steps, got {cycle_steps!r}")
+        self.cycle_steps = int(cycle_steps)
+        self.pattern = pattern if pattern is not None else GaitPattern()
+        self.balance_feedback = bool(balance_feedback)
+        self.gains = gains if gains is not None else BalanceGains()
+        names = self.joints.joint_names
+        obs_names = self.joints.observation_names
+        self._n_obs = len(obs_names)
+        if self.balance_feedback:
+            missing = [n for n in _FEEDBACK_OBS if n not in obs_names]
+            if missing:
+                raise ValueError(f"balance_feedback needs observation entries {missing}")
+            self._obs_index = {n: obs_names.index(n) for n in _FEEDBACK_OBS}
+            self._hip_y = {side: names.index(f"{side}_hip_y") for side, _, _ in _SIDES}
+            self._hip_x = {side: names.index(f"{side}_hip_x") for side, _, _ in _SIDES if f"{side}_hip_x" in names}
+
+    # ---------------------------------------------------------------- the teacher's command
+    def targets_at(self, phase: float | np.ndarray) -> np.ndarray:
+        """The open-loop joint targets at cycle phase(s) in [0, 1): radians, shape ``phase.shape + (n,)``.
+
+        :param phase: fraction of the cycle (taken modulo 1)
+        """
+        return self.pattern.targets(phase, self.joints.joint_names, self.joints.joint_lower, self.joints.joint_upper)
+
+    def propose(self, observation: np.ndarray, phase: float) -> np.ndarray:
+        """The open-loop target change from ``phase`` to the next control step (radians per joint): the
+        ``JointController`` protocol of ``ScaledControllerActions``. Start its targets at
+        ``targets_at(0.0)``.
+
+        :param observation: the env's observation (unused: the cycle is open loop)
+        :param phase: this control step's cycle phase
+        """
+        return self.targets_at(phase + 1.0 / self.cycle_steps) - self.targets_at(phase)
+
+    # ---------------------------------------------------------------- SB3 policy interface
+    def predict(
+        self,
+        observation: np.ndarray | dict[str, np.ndarray],
+        state: tuple[np.ndarray, ...] | np.ndarray | None = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = True,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The next action for one observation ``(obs_dim,)`` or a batch ``(n_envs, obs_dim)``.
+
+        :param observation: the env's observation(s)
+        :param state: the cycle counters the previous call returned (None: all 0)
+        :param episode_start: per env, True where an episode begins (its counter restarts)
+        :param deterministic: unused (the gait is deterministic)
+        :return: normalised actions (same batch shape as ``observation``) and the next counters
+        """
+        obs = np.asarray(observation, dtype=np.float64)
+        single = obs.ndim == 1
+        batch = obs.reshape(1, -1) if single else obs
+        if batch.ndim != 2 or batch.shape[1] != self._n_obs:
+            raise ValueError(
+                f"observation must have shape ({self._n_obs},) or (n_envs, {self._n_obs}), got {obs.shape}"
+            )
+        n = batch.shape[0]
+        counter = np.zeros(n, dtype=np.int64) if state is None else np.array(state, dtype=np.int64).reshape(n)
+        if episode_start is not None:
+            counter[np.asarray(episode_start, dtype=bool).reshape(n)] = 0
+        phase = (counter % self.cycle_steps) / self.cycle_steps
+        targets = self.targets_at(phase)
+        if self.balance_feedback:
+            targets = targets + self.feedback(batch, phase)
+        actions = self.joints.to_action(targets)
+        return (actions[0] if single else actions), counter + 1
+
+    # ---------------------------------------------------------------- balance feedback
+    def feedback(self, observations: np.ndarray, phase: np.ndarray) -> np.ndarray:
+        """The SIMBICON-style target corrections (radians), shape ``(n_envs, n_joints)``.
+
+        :param observations: a batch of observations
+        :param phase: each env's cycle phase
+        """
+        g = self.gains
+        o = {name: observations[:, i] for name, i in self._obs_index.items()}
+        out = np.zeros((observations.shape[0], len(self.joints.joint_names)))
+        for side, lag, lateral_sign in _SIDES:
+            # A leg swings while its knee bends: cos(phi) < 0 in the pattern.
+            swing = np.cos(2.0 * np.pi * (phase - lag)) < 0.0
+            # Body ahead of the feet or moving forward: reach further forward (negative hip_y).
+            sagittal = -(g.c_d * o["head_forward"] + g.c_v * o["torso_vx"])
+            # Torso leaning back (pitch < 0): flex the stance hip to bring it forward.
+            torso = g.k_torso * o["torso_pitch"] + g.kd_torso * o["torso_wy"]
+            out[:, self._hip_y[side]] = np.where(swing, sagittal, torso)
+            if side in self._hip_x:
+                lateral = lateral_sign * (g.c_d_lateral * o["head_lateral"] + g.c_v_lateral * o["torso_vy"])
+                out[:, self._hip_x[side]] = np.where(swing, lateral, 0.0)
+        return out

@@ -1,0 +1,111 @@
+"""The baselines on the real PyBullet env: the hand-coded gait walks, both baselines run under
+``evaluate_policy``, and the gait drives ScaledControllerActions as a teacher."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.evaluation import evaluate_policy
+
+import humanoid_walk_env  # noqa: F401  (registers the env ids)
+from baselines import HandCodedGait, RandomAgent
+from humanoid_walk_env.wrappers import PostureActions, ScaledControllerActions
+
+
+def walk(env: gym.Env, policy, n_steps: int = 1000, seed: int = 0) -> tuple[float, int]:
+    obs, info = env.reset(seed=seed)
+    state, start, steps = None, np.array([True]), 0
+    while steps < n_steps:
+        action, state = policy.predict(obs, state=state, episode_start=start)
+        start = np.array([False])
+        obs, _, terminated, truncated, info = env.step(action)
+        steps += 1
+        if terminated or truncated:
+            break
+    return info["x_position"], steps
+
+
+def test_hand_coded_gait_walks_ten_metres_with_the_aid():
+    env = gym.make("HumanoidWalk-v0", balance_assist=True)
+    distance, steps = walk(env, HandCodedGait(env))
+    env.close()
+    assert steps == 1000
+    assert distance >= 10.0
+
+
+def test_gait_targets_follow_the_pattern_and_the_legs_are_half_a_cycle_apart():
+    env = gym.make("HumanoidWalk-v0")
+    gait = HandCodedGait(env)
+    names = env.unwrapped.joint_names
+    at = gait.targets_at(np.array([0.25, 0.75]))
+    hip_r, knee_r, ankle_r = (names.index(f"right_{j}") for j in ("hip_y", "knee", "ankle_y"))
+    # phi = pi/2: hip fully back, knee straight (stance), toe pushing.
+    assert at[0, hip_r] == pytest.approx(-0.15 + 0.45)
+    assert at[0, knee_r] == pytest.approx(-0.1)
+    assert at[0, ankle_r] == pytest.approx(-0.1 - 0.3 + 0.2)
+    left = [names.index(f"left_{j}") for j in ("hip_y", "knee", "ankle_y")]
+    np.testing.assert_allclose(at[1, left], at[0, [hip_r, knee_r, ankle_r]])
+    # The per-step proposals add up to nothing over a whole cycle: the pattern is periodic.
+    total = sum(gait.propose(np.zeros(1), k / gait.cycle_steps) for k in range(gait.cycle_steps))
+    np.testing.assert_allclose(total, 0.0, atol=1e-12)
+    with pytest.raises(ValueError, match="cycle_steps"):
+        HandCodedGait(env, cycle_steps=1)
+    env.close()
+
+
+def test_gait_keeps_one_cycle_counter_per_env_and_restarts_it_on_episode_start():
+    env = gym.make("HumanoidWalk-v0")
+    gait = HandCodedGait(env, cycle_steps=900)
+    obs = np.zeros((3, env.observation_space.shape[0]), dtype=np.float32)
+    actions, state = gait.predict(obs, episode_start=np.ones(3, dtype=bool))
+    np.testing.assert_array_equal(state, [1, 1, 1])
+    for _ in range(4):
+        actions, state = gait.predict(obs, state=state, episode_start=np.zeros(3, dtype=bool))
+    actions, state = gait.predict(obs, state=state, episode_start=np.array([False, True, False]))
+    np.testing.assert_array_equal(state, [6, 1, 6])
+    # Env 1 restarted: its action is the phase-0 command, the others are at phase 5/900.
+    np.testing.assert_allclose(actions[1], env.unwrapped.target_to_action(gait.targets_at(0.0)), atol=1e-6)
+    assert not np.allclose(actions[0], actions[1])
+    single, single_state = gait.predict(obs[0])
+    assert single.shape == env.action_space.shape and env.action_space.contains(single)
+    env.close()
+
+
+@pytest.mark.parametrize("feedback", [False, True])
+def test_evaluate_policy_runs_the_gait_on_a_vec_env(feedback):
+    venv = make_vec_env("HumanoidWalk-v0", n_envs=2, env_kwargs={"max_episode_steps": 120, "balance_assist": True})
+    gait = HandCodedGait(venv, balance_feedback=feedback)
+    mean, _ = evaluate_policy(gait, venv, n_eval_episodes=2)
+    venv.close()
+    assert mean > 0.0  # forward velocity summed over 120 steps
+
+
+def test_evaluate_policy_runs_the_random_agent_on_box_and_discrete_actions():
+    venv = make_vec_env("HumanoidWalk-v0", n_envs=2, env_kwargs={"max_episode_steps": 60})
+    rewards, lengths = evaluate_policy(RandomAgent(venv, seed=0), venv, n_eval_episodes=2, return_episode_rewards=True)
+    venv.close()
+    assert len(rewards) == 2 and all(length <= 60 for length in lengths)
+    env = PostureActions(gym.make("HumanoidWalk-v0", max_episode_steps=50))
+    agent = RandomAgent(env, seed=1)
+    actions = {int(agent.predict(np.zeros(env.observation_space.shape))[0]) for _ in range(50)}
+    assert actions == set(range(5))
+    mean, _ = evaluate_policy(agent, env, n_eval_episodes=1, warn=False)
+    assert np.isfinite(mean)
+    env.close()
+
+
+def test_gait_as_teacher_drives_scaled_controller_actions_forward():
+    env = gym.make("HumanoidWalk-v0", balance_assist=True)
+    gait = HandCodedGait(env)
+    wrapped = ScaledControllerActions(env, gait, initial_targets=gait.targets_at(0.0))
+    wrapped.reset(seed=0)
+    neutral = np.ones(6, dtype=np.int64)  # scale 1.0 everywhere: the gait itself
+    for _ in range(300):
+        _, _, terminated, truncated, info = wrapped.step(neutral)
+        if terminated or truncated:
+            break
+    wrapped.close()
+    assert not terminated
+    assert info["x_position"] > 3.0

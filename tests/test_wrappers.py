@@ -1,0 +1,226 @@
+"""The discrete-action wrappers and the discrete-state helpers, on the real PyBullet env."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env as gym_check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+import humanoid_walk_env  # noqa: F401  (registers the env ids)
+from humanoid_walk_env.wrappers import (
+    BOTH_FEET,
+    LEFT_FOOT,
+    NO_FOOT,
+    RIGHT_FOOT,
+    GaitStateEncoder,
+    JointDeltaActions,
+    PostureActions,
+    ScaledControllerActions,
+    foot_contact_class,
+    head_class,
+    phase_bin,
+)
+
+ENV_ID = "HumanoidWalk-v0"
+
+
+def make_env(**kwargs) -> gym.Env:
+    return gym.make(ENV_ID, balance_assist=True, **kwargs)
+
+
+class ConstantController:
+    """A real controller for the protocol: the same target change at every step."""
+
+    def __init__(self, delta: np.ndarray, cycle_steps: int = 8) -> None:
+        self.delta = delta
+        self.cycle_steps = cycle_steps
+        self.phases: list[float] = []
+
+    def propose(self, observation: np.ndarray, phase: float) -> np.ndarray:
+        self.phases.append(phase)
+        return self.delta
+
+
+def joint(env: gym.Env, name: str) -> int:
+    return env.unwrapped.joint_names.index(name)
+
+
+@pytest.fixture(scope="module")
+def base_env():
+    env = make_env()
+    yield env
+    env.close()
+
+
+@pytest.mark.parametrize(
+    "wrap",
+    [
+        lambda e: PostureActions(e),
+        lambda e: JointDeltaActions(e),
+        lambda e: JointDeltaActions(e, flat=True, joints=["right_knee", "left_knee"]),
+        lambda e: ScaledControllerActions(e, ConstantController(np.zeros(17))),
+        lambda e: ScaledControllerActions(e, ConstantController(np.zeros(17)), coordinated=True, joints=["right_knee"]),
+    ],
+    ids=["posture", "delta-multi", "delta-flat", "scaled", "scaled-coordinated"],
+)
+@pytest.mark.filterwarnings("ignore:.*infinity:UserWarning", "ignore:.*different from the unwrapped:UserWarning")
+def test_wrappers_pass_gymnasium_and_sb3_checkers(wrap):
+    env = wrap(make_env())
+    # The render check would re-make the env in "human" mode, i.e. open PyBullet's GUI.
+    gym_check_env(env, skip_render_check=True)
+    sb3_check_env(env, warn=False)
+    env.close()
+
+
+def test_posture_actions_defaults_are_gait_key_frames_and_neutral(base_env):
+    env = PostureActions(base_env)
+    assert env.action_space == gym.spaces.Discrete(5)
+    neutral = env.postures[4]
+    np.testing.assert_allclose(neutral, np.clip(0.0, env.joint_lower, env.joint_upper))
+    # Frame 1 (quarter cycle) has the right leg fully back: hip_y = -0.15 + 0.45 = 0.3 rad.
+    assert env.postures[1, joint(base_env, "right_hip_y")] == pytest.approx(0.3)
+    assert env.postures[3, joint(base_env, "left_hip_y")] == pytest.approx(0.3)
+
+
+def test_posture_action_moves_targets_at_the_rate_limit_and_the_joints_follow(base_env):
+    knee = joint(base_env, "right_knee")
+    env = PostureActions(base_env, postures=[{"right_knee": -1.2}, {}], step_size=0.04, decision_interval=5)
+    env.reset(seed=0)
+    start = env.targets.copy()
+    _, _, _, _, info = env.step(0)
+    assert info["control_steps"] == 5
+    # Five control steps of at most 0.04 rad toward -1.2: exactly -0.2 rad on the knee; the joints the
+    # posture leaves out go to 0 (clipped into range), from the start pose's noise of <= 0.01 rad.
+    expected = np.clip(np.zeros(17), env.joint_lower, env.joint_upper)
+    expected[knee] = start[knee] - 0.2
+    np.testing.assert_allclose(env.targets, expected, atol=1e-12)
+    for _ in range(10):
+        env.step(0)
+    assert env.targets[knee] == pytest.approx(-1.2)
+    assert env.unwrapped.joint_positions()[knee] == pytest.approx(-1.2, abs=0.15)
+    other = joint(base_env, "left_knee")
+    assert env.unwrapped.joint_positions()[other] > -0.3
+
+
+def test_posture_actions_stop_a_repeat_when_the_episode_ends():
+    # A healthy range above the start height: the first control step terminates.
+    env = PostureActions(make_env(healthy_z_range=(1.6, 2.0)), decision_interval=5)
+    env.reset(seed=0)
+    _, _, terminated, _, info = env.step(0)
+    assert terminated and info["control_steps"] == 1
+    env.close()
+
+
+def test_joint_delta_flat_moves_one_joint_each_way(base_env):
+    env = JointDeltaActions(base_env, delta=0.03, flat=True, joints=["right_knee", "left_hip_y"])
+    assert env.action_space == gym.spaces.Discrete(5)
+    env.reset(seed=0)
+    knee, hip = joint(base_env, "right_knee"), joint(base_env, "left_hip_y")
+    before = env.targets.copy()
+    env.step(1)  # right_knee down
+    after = env.targets.copy()
+    assert after[knee] - before[knee] == pytest.approx(-0.03)
+    env.step(4)  # left_hip_y up
+    assert env.targets[hip] - after[hip] == pytest.approx(0.03)
+    env.step(0)  # hold
+    np.testing.assert_allclose(env.targets - env.targets, 0.0)
+    changed = np.flatnonzero(np.abs(env.targets - before) > 1e-12)
+    assert set(changed) == {knee, hip}
+
+
+def test_joint_delta_multidiscrete_moves_every_joint_and_the_body_follows(base_env):
+    env = JointDeltaActions(base_env, delta=0.02, decision_interval=10)
+    env.reset(seed=0)
+    n = len(env.joint_names)
+    action = np.ones(n, dtype=np.int64)
+    knee, hip = joint(base_env, "right_knee"), joint(base_env, "right_hip_y")
+    action[knee], action[hip] = 0, 0  # bend the knee, swing the hip forward
+    start = env.unwrapped.joint_positions()
+    for _ in range(3):
+        env.step(action)
+    moved = env.unwrapped.joint_positions() - start
+    assert moved[knee] < -0.3 and moved[hip] < -0.3
+    assert np.all(env.targets >= env.joint_lower) and np.all(env.targets <= env.joint_upper)
+
+
+def test_scaled_controller_scales_each_joint_and_tracks_the_phase(base_env):
+    delta = np.zeros(17)
+    knee, hip = joint(base_env, "right_knee"), joint(base_env, "right_hip_y")
+    delta[knee], delta[hip] = -0.01, -0.01
+    controller = ConstantController(delta, cycle_steps=8)
+    env = ScaledControllerActions(base_env, controller, joints=["right_knee", "right_hip_y"], decision_interval=3)
+    assert env.action_space == gym.spaces.MultiDiscrete([3, 3])
+    assert env.cycle_steps == 8
+    obs, info = env.reset(seed=0)
+    assert env.observation_names[-1] == "cycle_phase" and obs[-1] == 0.0 and info["cycle_phase"] == 0.0
+    start = env.targets.copy()
+    obs, _, _, _, info = env.step(np.array([0, 2]))  # knee x0.8, hip x1.2, three control steps
+    assert env.targets[knee] - start[knee] == pytest.approx(3 * 0.8 * -0.01)
+    assert env.targets[hip] - start[hip] == pytest.approx(3 * 1.2 * -0.01)
+    assert controller.phases == [0.0, 1 / 8, 2 / 8]
+    assert obs[-1] == pytest.approx(3 / 8) and info["cycle_phase"] == pytest.approx(3 / 8)
+    for _ in range(2):
+        env.step(np.array([1, 1]))
+    assert env.phase == pytest.approx(1 / 8)  # nine steps of an eight-step cycle wrap around
+
+
+def test_scaled_controller_coordinated_decodes_one_scale_per_joint(base_env):
+    controller = ConstantController(np.zeros(17))
+    joints = ["right_hip_y", "right_knee", "left_knee"]
+    env = ScaledControllerActions(base_env, controller, joints=joints, coordinated=True)
+    assert env.action_space == gym.spaces.Discrete(27)
+    scales = env.joint_scales(2 * 9 + 0 * 3 + 1)  # digits (2, 0, 1)
+    idx = [joint(base_env, j) for j in joints]
+    np.testing.assert_allclose(scales[idx], [1.2, 0.8, 1.0])
+    assert np.sum(scales != 1.0) == 2
+
+
+@pytest.mark.parametrize(
+    ("make", "argument"),
+    [
+        (lambda e: PostureActions(e, postures=[]), "postures"),
+        (lambda e: PostureActions(e, postures=[{"tail": 1.0}]), "postures"),
+        (lambda e: PostureActions(e, postures=[[0.0, 1.0]]), "postures"),
+        (lambda e: PostureActions(e, step_size=0.0), "step_size"),
+        (lambda e: PostureActions(e, decision_interval=0), "decision_interval"),
+        (lambda e: JointDeltaActions(e, joints=["right_elbow", "nose"]), "joints"),
+        (lambda e: JointDeltaActions(e, delta=-0.1), "delta"),
+        (lambda e: ScaledControllerActions(e, ConstantController(np.zeros(17)), scales=(0.8, 0.0)), "scales"),
+        (lambda e: ScaledControllerActions(e, ConstantController(np.zeros(17)), joints=["knee"]), "joints"),
+        (lambda e: ScaledControllerActions(e, object()), "controller"),
+    ],
+)
+def test_bad_arguments_raise_value_error_naming_them(base_env, make, argument):
+    with pytest.raises(ValueError, match=argument):
+        make(base_env)
+
+
+def test_discrete_state_helpers():
+    np.testing.assert_array_equal(phase_bin(np.array([0.0, 0.099, 0.1, 0.95, 1.02]), 10), [0, 0, 1, 9, 0])
+    np.testing.assert_array_equal(
+        foot_contact_class(np.array([0.0, 1.0, 0.0, 1.0]), np.array([0.0, 0.0, 1.0, 1.0])),
+        [NO_FOOT, LEFT_FOOT, RIGHT_FOOT, BOTH_FEET],
+    )
+    np.testing.assert_array_equal(head_class(np.array([-0.1, 0.1, -0.1, 0.1]), np.array([-1, -1, 1, 1])), [0, 1, 2, 3])
+
+
+def test_gait_state_encoder_reads_the_named_indices(base_env):
+    env = ScaledControllerActions(base_env, ConstantController(np.zeros(17)))
+    encoder = GaitStateEncoder(env.observation_names, phase_bins=6)
+    assert encoder.n_states == 96
+    names = list(env.observation_names)
+    obs = np.zeros((2, len(names)), dtype=np.float32)
+    obs[0, names.index("cycle_phase")] = 0.55  # bin 3
+    obs[0, names.index("right_foot_contact")] = 1.0  # RIGHT_FOOT
+    obs[0, names.index("head_forward")] = 0.2  # ahead, right: head class 1
+    obs[0, names.index("head_lateral")] = -0.05
+    states = encoder.encode(obs)
+    assert states[0] == (3 * 4 + RIGHT_FOOT) * 4 + 1 and states[1] == 0
+    phase, feet, head = encoder.decode(states[0])
+    assert (phase, feet, head) == (3, RIGHT_FOOT, 1)
+    real_obs, _ = env.reset(seed=0)
+    assert 0 <= int(encoder.encode(real_obs)) < encoder.n_states
+    with pytest.raises(ValueError, match="cycle_phase"):
+        GaitStateEncoder(base_env.unwrapped.observation_names)
