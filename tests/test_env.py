@@ -236,6 +236,7 @@ def test_bad_constructor_arguments_name_themselves(kwargs, argument):
         HumanoidWalkEnv(**kwargs)
 
 
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")  # the 1e308 case, on purpose
 def test_bad_actions_raise_and_out_of_range_actions_are_clipped():
     env = HumanoidWalkEnv()
     env.reset(seed=0)
