@@ -21,6 +21,7 @@ from stable_baselines3.common.monitor import Monitor
 from tree_agents import PartitionTreeQ
 from tree_agents.partition_tree import GrowthRule
 from tree_agents.tree_q import TreeQTable
+from tree_agents.tree_q.hyperparams import tree_q_hyperparams
 
 # Settings that learn CartPole within a CI budget (measured over seeds 0-3 before being fixed here).
 CARTPOLE_KWARGS: dict[str, Any] = dict(min_samples_leaf=5, n_step=4, max_leaves=512)
@@ -232,3 +233,13 @@ def test_load_rejects_corrupt_and_foreign_files(tmp_path: pathlib.Path) -> None:
     DQN("MlpPolicy", "CartPole-v1", learning_starts=10).save(foreign)
     with pytest.raises(ValueError, match="not a PartitionTreeQ model"):
         PartitionTreeQ.load(foreign)
+
+
+def test_zoo_hyperparams_are_valid_model_arguments() -> None:
+    for env_id in ("HumanoidWalk-v0", "HumanoidWalkSlippery-v0", "CartPole-v1"):
+        kwargs = tree_q_hyperparams(env_id)
+        assert "n_timesteps" not in kwargs and "policy" not in kwargs
+        PartitionTreeQ("TreeQPolicy", "CartPole-v1", **kwargs)  # every key is an accepted argument
+    assert tree_q_hyperparams("CartPole-v1") == {**CARTPOLE_KWARGS}
+    with pytest.raises(ValueError, match="env_id"):
+        tree_q_hyperparams("NoSuchEnv-v0")

@@ -1,0 +1,133 @@
+"""How fast the partition tree and PartitionTreeQ are.
+
+1. Split search time against the number of examples: the sorted-prefix-sum search (n log n)
+   beside the brute-force recount (n^2), on 48 dimensions (the humanoid's observation).
+2. ``apply`` time against the tree's depth, for one observation (the per-step case) and a batch.
+3. Training decisions per second on HumanoidWalk-v0 + PostureActions: the env alone (random
+   actions), PartitionTreeQ, and SB3's DQN, with the agent's own cost as a share of the env's.
+
+    python benchmarks/tree_speed.py            # all three
+    python benchmarks/tree_speed.py --skip-env # 1 and 2 only (no PyBullet)
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from tree_agents.partition_tree import PartitionTree, best_split, brute_force_split
+
+
+def best_time(fn: Callable[[], object], repeat: int = 5, min_seconds: float = 0.05) -> float:
+    """The best per-call time over ``repeat`` rounds of enough calls to last ``min_seconds``."""
+    calls, elapsed = 1, 0.0
+    while True:
+        t = time.perf_counter()
+        for _ in range(calls):
+            fn()
+        elapsed = time.perf_counter() - t
+        if elapsed >= min_seconds:
+            break
+        calls *= 2
+    best = elapsed / calls
+    for _ in range(repeat - 1):
+        t = time.perf_counter()
+        for _ in range(calls):
+            fn()
+        best = min(best, (time.perf_counter() - t) / calls)
+    return best
+
+
+def bench_split(n_features: int = 48) -> None:
+    print(f"\n1. split search, {n_features} dimensions (ms per search)")
+    print(f"{'examples':>9} {'prefix sums':>12} {'brute force':>12} {'speed-up':>9} {'fast / (n log n)':>17}")
+    rng = np.random.default_rng(0)
+    for n in (20, 40, 80, 160, 320, 640, 1280):
+        X = rng.normal(size=(n, n_features))
+        y = X[:, 3] * 2 + rng.normal(size=n)
+        fast = best_time(lambda X=X, y=y: best_split(X, y))
+        slow = best_time(lambda X=X, y=y: brute_force_split(X, y), repeat=1) if n <= 320 else float("nan")
+        ratio = "" if np.isnan(slow) else f"{slow / fast:8.0f}x"
+        slow_txt = "(skipped)" if np.isnan(slow) else f"{slow * 1e3:12.2f}"
+        print(f"{n:>9} {fast * 1e3:>12.3f} {slow_txt:>12} {ratio:>9} {fast / (n * np.log2(n)) * 1e9:>14.1f} ns")
+
+
+def balanced_tree(depth: int, n_features: int, rng: np.random.Generator) -> PartitionTree:
+    tree = PartitionTree(n_features)
+    for _ in range(depth):
+        for leaf in range(tree.n_leaves):
+            tree.split(leaf, int(rng.integers(n_features)), float(rng.normal()))
+    return tree
+
+
+def bench_apply(n_features: int = 48) -> None:
+    print(f"\n2. apply, balanced trees, {n_features} dimensions")
+    print(f"{'depth':>6} {'leaves':>7} {'1 obs (us)':>11} {'1000 obs (us)':>14} {'per obs (ns)':>13}")
+    rng = np.random.default_rng(1)
+    for depth in (0, 2, 4, 6, 8, 10, 12):
+        tree = balanced_tree(depth, n_features, rng)
+        one = rng.normal(size=(1, n_features))
+        batch = rng.normal(size=(1000, n_features))
+        t1 = best_time(lambda t=tree, o=one: t.apply(o))
+        tb = best_time(lambda t=tree, b=batch: t.apply(b))
+        print(f"{depth:>6} {tree.n_leaves:>7} {t1 * 1e6:>11.1f} {tb * 1e6:>14.0f} {tb / 1000 * 1e9:>13.0f}")
+
+
+def bench_training(decisions: int) -> None:
+    import gymnasium as gym
+    from stable_baselines3 import DQN
+
+    import humanoid_walk_env  # noqa: F401  (registers the env ids)
+    from humanoid_walk_env.wrappers import PostureActions
+    from tree_agents import PartitionTreeQ
+    from tree_agents.tree_q.hyperparams import tree_q_hyperparams
+
+    def make() -> gym.Env:
+        return PostureActions(gym.make("HumanoidWalk-v0", balance_assist=True), decision_interval=5)
+
+    print(f"\n3. training on HumanoidWalk-v0 + PostureActions (decision_interval=5), {decisions} decisions")
+    env = make()
+    env.reset(seed=0)
+    t = time.perf_counter()
+    for _ in range(decisions):
+        _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        if terminated or truncated:
+            env.reset()
+    env_time = (time.perf_counter() - t) / decisions
+    env.close()
+
+    tree_q = PartitionTreeQ("TreeQPolicy", make(), seed=0, **tree_q_hyperparams("HumanoidWalk-v0"))
+    t = time.perf_counter()
+    tree_q.learn(decisions)
+    tree_time = (time.perf_counter() - t) / decisions
+
+    dqn = DQN("MlpPolicy", make(), seed=0, learning_starts=100, device="cpu")
+    t = time.perf_counter()
+    dqn.learn(decisions)
+    dqn_time = (time.perf_counter() - t) / decisions
+
+    assert tree_q.table is not None
+    print(f"{'':<16} {'decisions/s':>12} {'ms/decision':>12} {'own cost vs env':>16}")
+    for name, per in (("env alone", env_time), ("PartitionTreeQ", tree_time), ("DQN", dqn_time)):
+        share = "" if name == "env alone" else f"{(per - env_time) / env_time:>15.0%}"
+        print(f"{name:<16} {1 / per:>12.1f} {per * 1e3:>12.2f} {share:>16}")
+    print(f"PartitionTreeQ / DQN speed ratio: {dqn_time / tree_time:.2f}x  (tree: {tree_q.table.n_leaves} leaves)")
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--skip-env", action="store_true", help="skip the PyBullet training benchmark")
+    parser.add_argument("--decisions", type=int, default=1000, help="decisions per agent in part 3")
+    args = parser.parse_args(argv)
+    bench_split()
+    bench_apply()
+    if not args.skip_env:
+        bench_training(args.decisions)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
