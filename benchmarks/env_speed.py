@@ -153,15 +153,13 @@ def main() -> None:
     args = parser.parse_args()
     print(f"control steps/s, best of {args.repeats} runs of {args.steps} steps (frame skip 4, 240 Hz)")
     for control in ("position", "torque"):
-        bare = max(bare_loop_rate(control, args.steps) for _ in range(args.repeats))
-        plain = max(
-            env_rate(gym.make("HumanoidWalk-v0", control=control).unwrapped, args.steps)
-            for _ in range(args.repeats)
-        )
-        aided = max(
-            env_rate(gym.make("HumanoidWalk-v0", control=control, balance_assist=True).unwrapped, args.steps)
-            for _ in range(args.repeats)
-        )
+        # Interleaved rounds, best of each: a load that comes and goes hits all three alike.
+        bare = plain = aided = 0.0
+        for _ in range(args.repeats):
+            bare = max(bare, bare_loop_rate(control, args.steps))
+            plain = max(plain, env_rate(gym.make("HumanoidWalk-v0", control=control).unwrapped, args.steps))
+            aided_env = gym.make("HumanoidWalk-v0", control=control, balance_assist=True).unwrapped
+            aided = max(aided, env_rate(aided_env, args.steps))
         print(f"{control:9s} bare loop {bare:7.0f} | env {plain:7.0f} ({plain / bare:.2f} of bare)"
               f" | env + balance aid {aided:7.0f} ({aided / bare:.2f})")  # fmt: skip
     for name, rate in peers(args.steps).items():
