@@ -1,7 +1,8 @@
 """Baselines: a random actor, the hand-coded gait (also the neural-net agent's teacher), and
 Stable-Baselines3's DQN and PPO built from one place."""
 
+from baselines import sb3
 from baselines.hand_coded_gait import BalanceGains, HandCodedGait
 from baselines.random_agent import RandomAgent
 
-__all__ = ["BalanceGains", "HandCodedGait", "RandomAgent"]
+__all__ = ["BalanceGains", "HandCodedGait", "RandomAgent", "sb3"]

@@ -6,11 +6,12 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
+import torch
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 
-import humanoid_walk_env  # noqa: F401  (registers the env ids)
-from baselines import HandCodedGait, RandomAgent
+import humanoid_walk_env
+from baselines import HandCodedGait, RandomAgent, sb3
 from humanoid_walk_env.wrappers import PostureActions, ScaledControllerActions
 
 
@@ -109,3 +110,38 @@ def test_gait_as_teacher_drives_scaled_controller_actions_forward():
     wrapped.close()
     assert not terminated
     assert info["x_position"] > 3.0
+
+
+@pytest.mark.parametrize(
+    ("algo", "overrides", "action_space"),
+    [
+        ("dqn", {"learning_starts": 60, "buffer_size": 500}, gym.spaces.Discrete(5)),
+        ("ppo", {"n_steps": 64, "batch_size": 32, "n_epochs": 1}, gym.spaces.Box(-1.0, 1.0, (17,))),
+    ],
+)
+def test_sb3_factory_builds_from_the_yaml_and_learns_a_few_steps(algo, overrides, action_space):
+    entry = sb3.load_hyperparams(algo, "HumanoidWalkSlippery-v0")
+    assert entry["env_kwargs"] == {"balance_assist": True}
+    assert sb3.default_timesteps(algo) == int(entry["n_timesteps"])
+    model = sb3.build_model(algo, "HumanoidWalkSlippery-v0", overrides=overrides, seed=0)
+    assert model.env.action_space == action_space
+    assert model.env.get_attr("ground_friction")[0] == pytest.approx(humanoid_walk_env.LOW_FRICTION)
+    assert model.gamma == entry["gamma"]
+    before = [p.detach().clone() for p in model.policy.parameters()]
+    model.learn(70)
+    assert model.num_timesteps >= 64
+    assert any(not torch.equal(a, b) for a, b in zip(before, model.policy.parameters()))
+    model.env.close()
+
+
+def test_sb3_factory_refuses_unknown_names(tmp_path):
+    with pytest.raises(ValueError, match="algo"):
+        sb3.build_model("a2c")
+    with pytest.raises(ValueError, match="env_id"):
+        sb3.load_hyperparams("dqn", "CartPole-v1")
+    bad = tmp_path / "bad.yml"
+    bad.write_text("HumanoidWalk-v0:\n  normalize: true\n")
+    with pytest.raises(ValueError, match="normalize"):
+        sb3.load_hyperparams("dqn", "HumanoidWalk-v0", bad)
+    with pytest.raises(ValueError, match="env_wrapper"):
+        sb3.wrapper_class([{"humanoid_walk_env.wrappers.NoSuchWrapper": {}}])
