@@ -1,0 +1,1 @@
+"""The ``humanoid-walk`` command line: train, enjoy and compare every agent (nothing imports this package)."""

@@ -1,0 +1,221 @@
+"""``humanoid-walk``: ``train``, ``enjoy`` and ``compare``, in rl-baselines3-zoo's style.
+
+Bad input ends with argparse's one-line ``usage``/``error`` message and exit code 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from collections.abc import Sequence
+
+from humanoid_walk_cli.algos import ALGOS
+from humanoid_walk_cli.envs import ENV_IDS, VEC_ENVS
+from humanoid_walk_cli.parsing import UsageError, parse_key_values
+
+
+def _add_env_kwargs(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--env-kwargs",
+        nargs="+",
+        metavar="KEY:VALUE",
+        default=None,
+        help="env keyword arguments, e.g. friction:0.1 balance_assist:false "
+        "(default: balance_assist:true, the aid the paper's tree agent had)",
+    )
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command line's parser, with its three subcommands."""
+    parser = argparse.ArgumentParser(
+        prog="humanoid-walk",
+        description="Train, watch and compare the humanoid walkers of the paper and their baselines.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="{train,enjoy,compare}")
+
+    train = sub.add_parser("train", help="train one agent; logs/<algo>/<env>_<id>/ as rl-zoo3 lays it out")
+    train.add_argument("--algo", required=True, help=f"one of: {', '.join(ALGOS)}")
+    train.add_argument("--env", default="HumanoidWalk-v0", help=f"one of: {', '.join(ENV_IDS)}")
+    train.add_argument(
+        "-n",
+        "--n-timesteps",
+        type=int,
+        default=None,
+        help="training budget in agent steps (default: the agent's YAML n_timesteps)",
+    )
+    train.add_argument("--seed", type=int, default=0)
+    train.add_argument("-f", "--log-folder", default="logs")
+    train.add_argument("-tb", "--tensorboard-log", default=None, help="tensorboard folder (default: none)")
+    _add_env_kwargs(train)
+    train.add_argument(
+        "--hyperparams",
+        nargs="+",
+        metavar="KEY:VALUE",
+        default=None,
+        help="override the agent's YAML, e.g. learning_rate:0.05 gamma:0.9",
+    )
+    train.add_argument("--n-envs", type=int, default=None)
+    train.add_argument("--vec-env", default="dummy", help=f"one of: {', '.join(VEC_ENVS)}")
+    train.add_argument("--save-freq", type=int, default=-1, help="agent steps between checkpoints (-1: none)")
+    train.add_argument("--eval-steps", type=int, default=1000, help="control steps of evaluation after training")
+    train.add_argument("--interval", type=float, default=10.0, help="seconds per forward-velocity interval")
+    train.add_argument("--verbose", type=int, default=0)
+
+    enjoy = sub.add_parser("enjoy", help="run a saved agent, print distance and velocity per episode")
+    enjoy.add_argument("--algo", required=True, help=f"one of: {', '.join(ALGOS)}")
+    enjoy.add_argument("--env", default="HumanoidWalk-v0", help=f"one of: {', '.join(ENV_IDS)}")
+    enjoy.add_argument("-f", "--folder", default="logs", help="the log folder train wrote")
+    enjoy.add_argument("--exp-id", type=int, default=0, help="run number (0: the latest)")
+    enjoy.add_argument("--episodes", type=int, default=1)
+    enjoy.add_argument("--video", default=None, metavar="OUT.mp4", help="record the first episode (headless)")
+    enjoy.add_argument("--stochastic", action="store_true", help="sample actions instead of the greedy ones")
+    enjoy.add_argument("--seed", type=int, default=0)
+
+    comp = sub.add_parser("compare", help="every agent on both grounds over seeds: figure, results.md/.csv")
+    comp.add_argument("--envs", nargs="+", default=None, help=f"default: {' '.join(ENV_IDS)}")
+    comp.add_argument("--algos", nargs="+", default=None, help=f"'all' or some of: {' '.join(ALGOS)}")
+    comp.add_argument("--seeds", type=int, default=None, help="runs per agent and ground (default 3)")
+    comp.add_argument(
+        "-n",
+        "--n-timesteps",
+        type=int,
+        default=None,
+        help="control steps (1/60 s) of training per run, the same for every agent (default 30000)",
+    )
+    comp.add_argument("-j", "--jobs", type=int, default=2, help="parallel processes (default 2)")
+    comp.add_argument(
+        "-o", "--out", default=None, help="output folder (default results/compare, --quick: results/quick)"
+    )
+    comp.add_argument("--interval", type=float, default=None, help="seconds per velocity interval (default 10)")
+    comp.add_argument("--eval-steps", type=int, default=None, help="control steps of evaluation (default 1000)")
+    _add_env_kwargs(comp)
+    comp.add_argument(
+        "--quick",
+        action="store_true",
+        help="preset: 2 seeds x 3000 control steps, 2 s intervals (a few minutes on 2 cores)",
+    )
+    return parser
+
+
+def _train(args: argparse.Namespace) -> int:
+    from humanoid_walk_cli.train import TrainConfig, execute, planned_control_steps, prepare
+
+    run = prepare(
+        TrainConfig(
+            algo=args.algo,
+            env_id=args.env,
+            n_timesteps=args.n_timesteps,
+            seed=args.seed,
+            log_folder=args.log_folder,
+            tensorboard_log=args.tensorboard_log,
+            env_kwargs=parse_key_values(args.env_kwargs, "--env-kwargs"),
+            hyperparams=parse_key_values(args.hyperparams, "--hyperparams"),
+            n_envs=args.n_envs,
+            vec_env=args.vec_env,
+            interval_seconds=args.interval,
+            eval_steps=args.eval_steps,
+            save_freq=args.save_freq,
+            verbose=args.verbose,
+        )
+    )
+    from tqdm import tqdm
+
+    print(f"train: {run.spec.name} on {run.config.env_id} -> {run.run_dir}")
+    with tqdm(total=planned_control_steps(run), unit="step", desc=run.spec.name, dynamic_ncols=True) as bar:
+        summary = execute(run, report=bar.update)
+    if summary.interrupted:
+        where = summary.model_path or "(a fixed policy has no model)"
+        print(f"train: interrupted after {summary.control_steps} control steps; last checkpoint: {where}")
+        return 130
+    print(
+        f"train: {summary.control_steps} control steps in {summary.wall_time:.0f} s; final interval "
+        f"{summary.final_velocity:.2f} m/s"
+    )
+    if summary.evaluation:
+        e = summary.evaluation
+        print(
+            f"train: evaluation {e['forward_velocity']:.2f} m/s, {e['mean_distance']:.1f} m per episode, "
+            f"{e['falls_per_min']:.1f} falls/min"
+        )
+    print(f"train: saved {summary.model_path or run.run_dir}")
+    return 0
+
+
+def _enjoy(args: argparse.Namespace) -> int:
+    from humanoid_walk_cli.enjoy import watch
+
+    results = watch(
+        args.folder,
+        args.algo,
+        args.env,
+        args.episodes,
+        args.exp_id,
+        args.video,
+        deterministic=not args.stochastic,
+        seed=args.seed,
+    )
+    for k, r in enumerate(results):
+        end = "fell" if r.fell else "time limit"
+        print(f"episode {k}: distance {r.distance:.2f} m, velocity {r.velocity:.2f} m/s, {r.length} steps ({end})")
+    if args.video:
+        print(f"enjoy: video of episode 0 written to {args.video}")
+    return 0
+
+
+def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
+    from humanoid_walk_cli.compare import QUICK, CompareConfig, compare
+
+    base = CompareConfig(**QUICK, out="results/quick") if args.quick else CompareConfig()
+    algos = args.algos or list(base.algos)
+    if algos == ["all"]:
+        algos = list(ALGOS)
+    config = CompareConfig(
+        envs=args.envs or list(base.envs),
+        algos=algos,
+        seeds=args.seeds if args.seeds is not None else base.seeds,
+        control_steps=args.n_timesteps if args.n_timesteps is not None else base.control_steps,
+        jobs=args.jobs,
+        out=args.out or base.out,
+        interval_seconds=args.interval if args.interval is not None else base.interval_seconds,
+        eval_steps=args.eval_steps if args.eval_steps is not None else base.eval_steps,
+        env_kwargs=parse_key_values(args.env_kwargs, "--env-kwargs"),
+        command="humanoid-walk " + shlex.join(argv),
+    )
+    if config.control_steps < 1:
+        raise UsageError(f"-n/--n-timesteps: must be >= 1 control step, got {config.control_steps}")
+    code = compare(config)
+    if code == 0:
+        print(
+            f"compare: wrote {config.out}/forward_velocity.png, results.md, results.csv; "
+            f"tensorboard --logdir {config.out}/tb"
+        )
+    return code
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``humanoid-walk`` console script.
+
+    :param argv: the arguments (default: ``sys.argv[1:]``)
+    :return: the exit code
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    subparser = parser._subparsers._group_actions[0].choices[args.command]  # type: ignore[union-attr]
+    try:
+        if args.command == "train":
+            return _train(args)
+        if args.command == "enjoy":
+            return _enjoy(args)
+        return _compare(args, argv)
+    except UsageError as error:
+        subparser.error(str(error))  # prints usage and the one-line message, exits with code 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

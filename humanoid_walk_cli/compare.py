@@ -1,0 +1,271 @@
+"""``compare``: trains and evaluates every agent on every ground over several seeds, in parallel
+processes, then writes ``forward_velocity.png``, ``results.md`` and ``results.csv`` (and leaves each
+run's rl-zoo3 folder under ``logs/`` and its tensorboard run under ``tb/<env>/``)."""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import pathlib
+import platform
+import signal
+import sys
+from collections.abc import Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from tqdm import tqdm
+
+from humanoid_walk_cli.algos import ALGOS, get_algo
+from humanoid_walk_cli.envs import ENV_IDS, check_env_id, make_env
+from humanoid_walk_cli.parsing import UsageError
+from humanoid_walk_cli.plots import plot_forward_velocity
+from humanoid_walk_cli.records import INTERVALS_FILE, RunSummary, read_intervals
+from humanoid_walk_cli.results import rows, write_csv, write_markdown
+from humanoid_walk_cli.train import PreparedRun, TrainConfig, execute, planned_control_steps, prepare
+
+
+@dataclass
+class CompareConfig:
+    """One comparison.
+
+    :param envs: env ids, one panel each
+    :param algos: algo names
+    :param seeds: runs per (env, algo), seeds 0 .. seeds-1
+    :param control_steps: training budget of every run in control steps (the same simulated time for
+        every agent, whatever its decision interval)
+    :param jobs: parallel worker processes
+    :param out: output folder
+    :param interval_seconds: simulated seconds per forward-velocity interval
+    :param eval_steps: control steps of deterministic evaluation after training
+    :param env_kwargs: env keyword arguments for every run
+    :param save_freq: agent steps between checkpoints of the learners (<= 0: only the final save)
+    :param command: the command line, written into results.md
+    """
+
+    envs: Sequence[str] = ENV_IDS
+    algos: Sequence[str] = tuple(ALGOS)
+    seeds: int = 3
+    control_steps: int = 30_000
+    jobs: int = 2
+    out: str = "results/compare"
+    interval_seconds: float = 10.0
+    eval_steps: int = 1000
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    save_freq: int = 10_000
+    command: str = ""
+
+
+#: ``--quick``: every agent on both grounds, 2 seeds, 3,000 control steps (50 s simulated) per run.
+QUICK = {"seeds": 2, "control_steps": 3000, "interval_seconds": 2.0, "eval_steps": 1000}
+
+
+def runs_of(config: CompareConfig) -> list[PreparedRun]:
+    """Every (env, algo, seed) run, checked; the learners first so that the slow ones start early.
+
+    :param config: the comparison
+    :raises UsageError: bad input
+    """
+    if config.seeds < 1:
+        raise UsageError(f"--seeds: must be >= 1, got {config.seeds}")
+    if config.jobs < 1:
+        raise UsageError(f"-j/--jobs: must be >= 1, got {config.jobs}")
+    for env_id in config.envs:
+        check_env_id(env_id)
+    for algo in config.algos:
+        get_algo(algo)
+    out = pathlib.Path(config.out)
+    runs = [
+        prepare(
+            TrainConfig(
+                algo=algo,
+                env_id=env_id,
+                control_steps=config.control_steps,
+                seed=seed,
+                log_folder=str(out / "logs"),
+                tensorboard_log=str(out / "tb"),
+                env_kwargs=dict(config.env_kwargs),
+                interval_seconds=config.interval_seconds,
+                eval_steps=config.eval_steps,
+                save_freq=config.save_freq,
+                run_id=seed + 1,
+            )
+        )
+        for env_id in config.envs
+        for algo in config.algos
+        for seed in range(config.seeds)
+    ]
+    return sorted(runs, key=lambda r: not r.spec.learner)
+
+
+def _check_envs(runs: Sequence[PreparedRun]) -> None:
+    # Build each distinct env once here, so a bad --env-kwargs fails before any worker starts.
+    seen = set()
+    for run in runs:
+        key = (run.config.env_id, repr(sorted(run.env_kwargs.items())))
+        if key in seen:
+            continue
+        seen.add(key)
+        try:
+            make_env(run.config.env_id, run.env_kwargs, None).close()
+        except (TypeError, ValueError) as error:
+            raise UsageError(f"--env-kwargs: the env rejects {run.env_kwargs}: {error}") from error
+
+
+# ----------------------------------------------------------------------- worker processes
+_queue: Any = None
+_stop: Any = None
+
+
+def _init_worker(queue: Any, stop: Any) -> None:
+    global _queue, _stop
+    _queue, _stop = queue, stop
+    # Ctrl-C reaches the whole process group: the parent alone handles it and sets ``stop``, so
+    # that every worker saves its model at its next step instead of dying mid-write.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    import torch
+
+    torch.set_num_threads(1)  # the jobs are the parallelism; more threads only contend for the cores
+
+
+def _run_job(index: int, config: TrainConfig) -> RunSummary:
+    # The config travels, not the prepared run: the registry's builders are closures, which do not pickle.
+    return execute(prepare(config), report=lambda n: _queue.put((index, n)), should_stop=_stop.is_set)
+
+
+# ----------------------------------------------------------------------- the comparison
+def compare(config: CompareConfig) -> int:
+    """Run the comparison and write its outputs.
+
+    :param config: the comparison
+    :return: the exit code: 0, 1 if some run failed, 130 if interrupted
+    """
+    runs = runs_of(config)
+    _check_envs(runs)
+    out = pathlib.Path(config.out)
+    out.mkdir(parents=True, exist_ok=True)
+    ctx = mp.get_context("spawn")  # a fresh interpreter per worker: no forked PyBullet or torch state
+    queue, stop = ctx.Queue(), ctx.Event()
+    summaries: list[RunSummary] = []
+    failures: list[str] = []
+    total = sum(planned_control_steps(r) for r in runs)
+    tqdm.write(
+        f"compare: {len(runs)} runs ({len(config.algos)} agents x {len(config.envs)} grounds x "
+        f"{config.seeds} seeds, {config.control_steps} control steps each) on {config.jobs} processes -> {out}"
+    )
+    bar = tqdm(total=total, unit="step", desc="compare", dynamic_ncols=True, smoothing=0.05)
+    pool = ProcessPoolExecutor(config.jobs, mp_context=ctx, initializer=_init_worker, initargs=(queue, stop))
+    futures: dict[Future[RunSummary], PreparedRun] = {pool.submit(_run_job, i, r.config): r for i, r in enumerate(runs)}
+    pending = set(futures)
+    interrupted = False
+    try:
+        while pending:
+            done, pending = wait(pending, timeout=0.25, return_when=FIRST_COMPLETED)
+            _drain(queue, bar)
+            for future in done:
+                _collect(future, futures[future], summaries, failures)
+    except KeyboardInterrupt:
+        interrupted = True
+        stop.set()
+        tqdm.write("compare: interrupted; the running jobs save their models and stop ...")
+        for future in pending:
+            future.cancel()
+        for future in pending:
+            if not future.cancelled():
+                try:
+                    _collect(future, futures[future], summaries, failures, timeout=120)
+                except KeyboardInterrupt:
+                    break
+    finally:
+        pool.shutdown(wait=not interrupted, cancel_futures=True)
+        _drain(queue, bar)
+        bar.close()
+    if interrupted:
+        saved = [s.model_path for s in summaries if s.interrupted and s.model_path]
+        for path in saved:
+            tqdm.write(f"compare: last checkpoint kept at {path}")
+        tqdm.write(f"compare: finished runs are under {out / 'logs'}; rerun compare for the figure and table")
+        return 130
+    if summaries:
+        write_outputs(config, summaries)
+    for failure in failures:
+        tqdm.write(failure)
+    return 1 if failures else 0
+
+
+def _drain(queue: Any, bar: tqdm) -> None:
+    while True:
+        try:
+            _, n = queue.get_nowait()
+        except Exception:  # queue.Empty (a multiprocessing queue raises the stdlib one)
+            return
+        bar.update(n)
+
+
+def _collect(
+    future: Future[RunSummary],
+    run: PreparedRun,
+    summaries: list[RunSummary],
+    failures: list[str],
+    timeout: float | None = None,
+) -> None:
+    name = f"{run.spec.name} on {run.config.env_id}, seed {run.config.seed}"
+    try:
+        summary = future.result(timeout=timeout)
+    except Exception as error:  # a crashed run must not take the others down: report it at the end
+        failures.append(f"compare: {name} failed: {type(error).__name__}: {error}")
+        tqdm.write(failures[-1])
+        return
+    summaries.append(summary)
+    eval_v = (summary.evaluation or {}).get("forward_velocity", float("nan"))
+    state = "interrupted" if summary.interrupted else "done"
+    tqdm.write(
+        f"  {state}: {name}: final interval {summary.final_velocity:.2f} m/s, eval {eval_v:.2f} m/s, "
+        f"{summary.wall_time:.0f} s"
+    )
+
+
+def machine() -> str:
+    """A one-line description of this machine, for results.md."""
+    return f"{platform.system()} {platform.machine()}, {os.cpu_count()} CPUs, Python {sys.version.split()[0]}"
+
+
+def write_outputs(config: CompareConfig, summaries: Sequence[RunSummary]) -> list[pathlib.Path]:
+    """The figure and the tables from the runs' records.
+
+    :param config: the comparison
+    :param summaries: the runs' summaries
+    :return: the written files
+    """
+    out = pathlib.Path(config.out)
+    labels = {name: spec.label for name, spec in ALGOS.items()}
+    order = {algo: k for k, algo in enumerate(config.algos)}
+    ordered = sorted(summaries, key=lambda s: (list(config.envs).index(s.env_id), order.get(s.algo, 99), s.seed or 0))
+    curves: dict[str, dict[str, list[tuple[list[float], list[float]]]]] = {e: {} for e in config.envs}
+    for s in ordered:
+        run_dir = pathlib.Path(config.out) / "logs" / s.algo / f"{s.env_id}_{(s.seed or 0) + 1}"
+        columns = read_intervals(run_dir / INTERVALS_FILE)
+        curves[s.env_id].setdefault(labels[s.algo], []).append((columns["sim_time"], columns["forward_velocity"]))
+    budget = (
+        f"{config.seeds} seeds, {config.control_steps} control steps "
+        f"({config.control_steps / 60:.0f} s simulated) per run, {config.interval_seconds:g} s intervals"
+    )
+    figure = plot_forward_velocity(curves, out / "forward_velocity.png", subtitle=budget)
+    header = "\n".join(
+        [
+            f"Command: `{config.command}`" if config.command else "",
+            f"Budget: {budget}; evaluation: {config.eval_steps} deterministic control steps after training.",
+            f"Machine: {machine()}, {config.jobs} parallel processes.",
+        ]
+    ).strip()
+    table = rows(ordered, labels)
+    return [figure, write_csv(table, out / "results.csv"), write_markdown(table, out / "results.md", header)]
+
+
+def with_quick(config: CompareConfig) -> CompareConfig:
+    """``config`` with the ``--quick`` preset applied.
+
+    :param config: the comparison
+    """
+    return replace(config, **QUICK)

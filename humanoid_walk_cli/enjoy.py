@@ -1,0 +1,177 @@
+"""``enjoy``: run a saved agent for a few episodes, print each episode's distance and velocity, and
+optionally record the first one as a headless mp4 (PyBullet's rgb_array renderer, no GUI)."""
+
+from __future__ import annotations
+
+import pathlib
+import shutil
+import tempfile
+from dataclasses import dataclass
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import yaml
+from gymnasium.wrappers import RecordVideo
+
+from humanoid_walk_cli.algos import AlgoSpec, get_algo
+from humanoid_walk_cli.envs import check_env_id, make_env
+from humanoid_walk_cli.hyperparams import RunSettings
+from humanoid_walk_cli.parsing import UsageError
+from humanoid_walk_env.metrics import EpisodeRecord, WalkingMetrics
+
+
+@dataclass(frozen=True)
+class EpisodeResult:
+    """One watched episode.
+
+    :param distance: forward distance of the torso, metres
+    :param velocity: distance / simulated duration, m/s
+    :param length: control steps
+    :param fell: True if it ended in a fall
+    """
+
+    distance: float
+    velocity: float
+    length: int
+    fell: bool
+
+
+def find_run(log_folder: str, algo: str, env_id: str, exp_id: int = 0) -> pathlib.Path:
+    """The run folder ``<log_folder>/<algo>/<env>_<exp_id>`` (``exp_id`` 0: the latest), as rl-zoo3 finds it.
+
+    :param log_folder: the log folder given to ``train``
+    :param algo: the algo name
+    :param env_id: the env id
+    :param exp_id: the run number, 0 for the latest
+    :raises UsageError: no such run
+    """
+    algo_dir = pathlib.Path(log_folder) / algo
+    ids = sorted(
+        int(p.name.rpartition("_")[2])
+        for p in algo_dir.glob(f"{env_id}_*")
+        if p.is_dir() and p.name.rpartition("_")[2].isdigit()
+    )
+    if not ids:
+        raise UsageError(f"-f/--folder: no run of {algo} on {env_id} under {algo_dir} (train one first)")
+    chosen = ids[-1] if exp_id == 0 else exp_id
+    if chosen not in ids:
+        raise UsageError(f"--exp-id: no run {chosen} of {algo} on {env_id}; there are {ids}")
+    return algo_dir / f"{env_id}_{chosen}"
+
+
+def read_config(run_dir: pathlib.Path, env_id: str) -> dict[str, Any]:
+    """The config ``train`` used (``<run>/<env>/config.yml``).
+
+    :param run_dir: the run folder
+    :param env_id: the env id
+    """
+    path = run_dir / env_id / "config.yml"
+    if not path.exists():
+        raise UsageError(f"-f/--folder: {run_dir} has no {env_id}/config.yml (not made by humanoid-walk train)")
+    return yaml.safe_load(path.read_text()) or {}
+
+
+def load_agent(spec: AlgoSpec, run_dir: pathlib.Path, env_id: str, config: dict[str, Any], env: gym.Env) -> Any:
+    """The saved learner, or the fixed policy rebuilt from its config.
+
+    :param spec: the agent
+    :param run_dir: the run folder
+    :param env_id: the env id
+    :param config: the run's config
+    :param env: the env to act in
+    """
+    if not spec.learner:
+        fixed = {k: v for k, v in config.items() if k not in _RUN_KEYS}
+        return spec.build(env, RunSettings(algo_kwargs=fixed), None, None)  # type: ignore[arg-type]
+    model = run_dir / f"{env_id}.zip"
+    if not model.exists():
+        raise UsageError(f"-f/--folder: no saved model {model}")
+    return spec.load(str(model), env)  # type: ignore[arg-type]
+
+
+_RUN_KEYS = ("algo", "env_id", "policy", "n_timesteps", "env_wrapper", "env_kwargs", "n_envs")
+
+
+def watch(
+    log_folder: str,
+    algo: str,
+    env_id: str,
+    episodes: int = 1,
+    exp_id: int = 0,
+    video: str | None = None,
+    deterministic: bool = True,
+    seed: int | None = 0,
+) -> list[EpisodeResult]:
+    """Run the saved agent for ``episodes`` episodes.
+
+    :param log_folder: the log folder given to ``train``
+    :param algo: the algo name
+    :param env_id: the env id
+    :param episodes: number of episodes, >= 1
+    :param exp_id: the run number, 0 for the latest
+    :param video: record the first episode to this mp4 path, or None
+    :param deterministic: greedy actions (SB3's ``deterministic``)
+    :param seed: seed of the first reset
+    :return: one result per episode
+    """
+    spec = get_algo(algo)
+    check_env_id(env_id)
+    if episodes < 1:
+        raise UsageError(f"--episodes: must be >= 1, got {episodes}")
+    if video is not None and not video.endswith(".mp4"):
+        raise UsageError(f"--video: must be a path ending in .mp4, got {video!r}")
+    run_dir = find_run(log_folder, algo, env_id, exp_id)
+    config = read_config(run_dir, env_id)
+    # A folder that does not exist yet: RecordVideo warns about overwriting an existing one.
+    video_dir = str(pathlib.Path(tempfile.mkdtemp(prefix="humanoid-walk-")) / "video") if video else None
+
+    def recorder(env: gym.Env) -> gym.Env:
+        assert video_dir is not None
+        return RecordVideo(env, video_dir, episode_trigger=lambda k: k == 0, name_prefix="episode")
+
+    env = make_env(
+        env_id,
+        config.get("env_kwargs", {}),
+        config.get("env_wrapper"),
+        render_mode="rgb_array" if video else None,
+        inner_wrapper=recorder if video else None,
+    )
+    try:
+        agent = load_agent(spec, run_dir, env_id, config, env)
+        results = [_episode(agent, env, deterministic, None if seed is None else seed + k) for k in range(episodes)]
+    finally:
+        env.close()  # closes the recorder too, which writes the mp4
+    if video_dir is not None and video is not None:
+        _move_video(video_dir, video)
+    return results
+
+
+def _episode(agent: Any, env: gym.Env, deterministic: bool, seed: int | None) -> EpisodeResult:
+    base = env.unwrapped
+    metrics = WalkingMetrics(base.dt, base.total_mass)
+    obs, info = env.reset(seed=seed)
+    metrics.start([info])
+    state = None
+    start = np.ones(1, dtype=bool)
+    record: EpisodeRecord | None = None
+    while record is None:
+        action, state = agent.predict(obs, state=state, episode_start=start, deterministic=deterministic)
+        obs, _, terminated, truncated, info = env.step(action)
+        start = np.zeros(1, dtype=bool)
+        done = terminated or truncated
+        # WalkingMetrics reads a time-limit end from SB3's key; a plain env loop has to set it.
+        _, ended = metrics.update([{**info, "TimeLimit.truncated": truncated and not terminated}], [done])
+        if ended:
+            record = ended[0]
+    seconds = record.length * base.dt
+    return EpisodeResult(record.distance, record.distance / seconds, record.length, record.fell)
+
+
+def _move_video(video_dir: str, target: str) -> None:
+    files = sorted(pathlib.Path(video_dir).glob("*.mp4"))
+    if not files:
+        raise RuntimeError(f"the video recorder wrote no mp4 into {video_dir}")
+    pathlib.Path(target).parent.mkdir(parents=True, exist_ok=True)
+    shutil.move(str(files[0]), target)
+    shutil.rmtree(pathlib.Path(video_dir).parent, ignore_errors=True)

@@ -1,0 +1,75 @@
+"""Reads an agent's hyperparameters from its package's YAML file (rl-baselines3-zoo's format: one entry
+per env id) and splits off the keys that describe the run rather than the algorithm."""
+
+from __future__ import annotations
+
+import pathlib
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import yaml
+
+from humanoid_walk_cli.parsing import UsageError
+
+
+@dataclass
+class RunSettings:
+    """One agent's settings for one env, after the YAML entry and the command-line overrides.
+
+    :param n_timesteps: the entry's training budget in agent steps, or None
+    :param policy: the policy name, or None (the algorithm's default)
+    :param env_wrapper: the rl-zoo3 ``env_wrapper`` entry, or None
+    :param env_kwargs: keyword arguments of the env
+    :param n_envs: number of parallel envs, or None
+    :param algo_kwargs: every other key: keyword arguments of the algorithm
+    """
+
+    n_timesteps: float | None = None
+    policy: str | None = None
+    env_wrapper: Any = None
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    n_envs: int | None = None
+    algo_kwargs: dict[str, Any] = field(default_factory=dict)
+
+
+def read_entry(path: pathlib.Path | None, env_id: str) -> dict[str, Any]:
+    """The YAML entry of ``env_id`` (an empty dict when there is no file or no entry).
+
+    :param path: the hyperparameter file, or None for an agent without one
+    :param env_id: the env id whose entry to read
+    """
+    if path is None or not path.exists():
+        return {}
+    with path.open() as stream:
+        entries = yaml.safe_load(stream) or {}
+    entry = entries.get(env_id, {})
+    return dict(entry or {})
+
+
+def settings(entry: Mapping[str, Any], overrides: Mapping[str, Any]) -> RunSettings:
+    """Merge the overrides into the entry and split it.
+
+    :param entry: the YAML entry
+    :param overrides: ``--hyperparams`` values (they win)
+    """
+    merged = {**entry, **overrides}
+    n_timesteps = merged.pop("n_timesteps", None)
+    if n_timesteps is not None and (not isinstance(n_timesteps, (int, float)) or n_timesteps < 1):
+        raise UsageError(f"--hyperparams: n_timesteps must be a number >= 1, got {n_timesteps!r}")
+    env_kwargs = merged.pop("env_kwargs", None) or {}
+    if not isinstance(env_kwargs, Mapping):
+        raise UsageError(f"--hyperparams: env_kwargs must be a mapping, got {env_kwargs!r}")
+    n_envs = merged.pop("n_envs", None)
+    # rl-zoo3 keys this CLI does not apply: say so rather than pass them to the algorithm.
+    for unsupported in ("normalize", "frame_stack", "callback", "vec_env_wrapper"):
+        if unsupported in merged:
+            raise UsageError(f"--hyperparams: {unsupported!r} is not supported by humanoid-walk")
+    return RunSettings(
+        n_timesteps=None if n_timesteps is None else float(n_timesteps),
+        policy=merged.pop("policy", None),
+        env_wrapper=merged.pop("env_wrapper", None),
+        env_kwargs=dict(env_kwargs),
+        n_envs=None if n_envs is None else int(n_envs),
+        algo_kwargs=merged,
+    )

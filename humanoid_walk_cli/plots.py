@@ -1,0 +1,84 @@
+"""``forward_velocity.png``: forward velocity against simulated time, one curve per agent (mean and 95%
+interval over seeds), one panel per ground: the paper's Figures 3 and 4 side by side."""
+
+from __future__ import annotations
+
+import pathlib
+from collections.abc import Mapping, Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless: compare runs on servers and in CI
+import matplotlib.pyplot as plt
+import numpy as np
+
+from humanoid_walk_cli.stats import mean_ci
+
+#: The paper's tree-agent plateaus (units/s) per ground, drawn for reference (section 5.2).
+PAPER_TREE_PLATEAU = {"HumanoidWalk-v0": 1.26, "HumanoidWalkSlippery-v0": 1.24}
+PAPER_FIGURE = {"HumanoidWalk-v0": "Figure 3, high friction", "HumanoidWalkSlippery-v0": "Figure 4, low friction"}
+
+#: One curve: per seed, the interval times (s) and velocities (m/s).
+SeedCurves = Sequence[tuple[Sequence[float], Sequence[float]]]
+
+
+def seed_band(curves: SeedCurves) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Time, mean and 95% half-width over seeds, cut to the shortest seed's curve.
+
+    All seeds of an agent share the interval length, so the k-th intervals line up; their times can
+    differ by an action repeat's overshoot, hence the mean time.
+
+    :param curves: per seed, (times, velocities)
+    """
+    length = min(len(v) for _, v in curves)
+    times = np.array([np.asarray(t[:length], dtype=np.float64) for t, _ in curves])
+    velocities = np.array([np.asarray(v[:length], dtype=np.float64) for _, v in curves])
+    mean, half = mean_ci(velocities, axis=0)
+    return times.mean(axis=0), mean, half
+
+
+def plot_forward_velocity(
+    curves: Mapping[str, Mapping[str, SeedCurves]],
+    path: pathlib.Path,
+    subtitle: str = "",
+) -> pathlib.Path:
+    """Draw the figure.
+
+    :param curves: env id -> agent label -> its seeds' curves
+    :param path: the PNG to write
+    :param subtitle: a line under the title (seeds, budget)
+    :return: ``path``
+    """
+    envs = list(curves)
+    fig, axes = plt.subplots(1, len(envs), figsize=(6.5 * len(envs), 4.6), sharey=True, squeeze=False)
+    for ax, env_id in zip(axes[0], envs):
+        for label, seeds in curves[env_id].items():
+            if not seeds or min(len(v) for _, v in seeds) == 0:
+                continue
+            t, mean, half = seed_band(seeds)
+            (line,) = ax.plot(t, mean, label=f"{label} ({len(seeds)} seeds)", linewidth=1.6)
+            if len(seeds) > 1:
+                ax.fill_between(t, mean - half, mean + half, color=line.get_color(), alpha=0.2, linewidth=0)
+        if env_id in PAPER_TREE_PLATEAU:
+            ax.axhline(
+                PAPER_TREE_PLATEAU[env_id],
+                color="grey",
+                linestyle="--",
+                linewidth=1,
+                label=f"paper: tree plateau {PAPER_TREE_PLATEAU[env_id]} units/s",
+            )
+        ax.axhline(0.0, color="black", linewidth=0.5)
+        ax.set_title(f"{env_id} ({PAPER_FIGURE.get(env_id, 'this project')})")
+        ax.set_xlabel("simulated time per env (s)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+    axes[0][0].set_ylabel("forward velocity per interval (m/s)")
+    fig.suptitle(
+        "Forward velocity while learning: mean and 95% interval over seeds" + (f"\n{subtitle}" if subtitle else ""),
+        fontsize=10,
+    )
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

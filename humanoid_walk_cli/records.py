@@ -1,0 +1,110 @@
+"""A run's measured records on disk: ``intervals.csv`` (the forward-velocity curve) and ``summary.json``
+(training and evaluation totals, budget, wall time), written by ``train`` and read by ``compare``."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import math
+import pathlib
+from dataclasses import dataclass
+from typing import Any
+
+from humanoid_walk_env.metrics import IntervalRecord, WalkingSummary
+
+INTERVALS_FILE = "intervals.csv"
+SUMMARY_FILE = "summary.json"
+INTERVAL_FIELDS = ("control_steps", "sim_time", "forward_velocity", "falls_per_min", "cost_of_transport")
+
+
+@dataclass
+class RunSummary:
+    """What one run of one agent on one env measured.
+
+    :param algo: the algo name
+    :param env_id: the env id
+    :param seed: the seed
+    :param control_steps: control steps simulated in training (all envs)
+    :param agent_steps: agent steps of training (``learn``'s timesteps)
+    :param wall_time: seconds of training
+    :param interrupted: True if the run was stopped before its budget
+    :param final_velocity: forward velocity of the last full interval of training, m/s (NaN if none)
+    :param train: the training totals (``WalkingSummary`` as a dict)
+    :param evaluation: the evaluation totals after training, or None if there was none
+    :param model_path: the saved model zip, or None for a fixed policy
+    """
+
+    algo: str
+    env_id: str
+    seed: int | None
+    control_steps: int
+    agent_steps: int
+    wall_time: float
+    interrupted: bool
+    final_velocity: float
+    train: dict[str, float]
+    evaluation: dict[str, float] | None
+    model_path: str | None
+
+
+def summary_dict(summary: WalkingSummary) -> dict[str, float]:
+    """A ``WalkingSummary`` as plain floats (numpy scalars do not go into JSON).
+
+    :param summary: the totals
+    """
+    return {key: float(value) for key, value in dataclasses.asdict(summary).items()}
+
+
+def write_intervals(path: pathlib.Path, intervals: list[IntervalRecord]) -> None:
+    """:param path: the CSV file
+    :param intervals: the finished intervals of a run"""
+    with path.open("w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(INTERVAL_FIELDS)
+        for record in intervals:
+            writer.writerow([getattr(record, name) for name in INTERVAL_FIELDS])
+
+
+def read_intervals(path: pathlib.Path) -> dict[str, list[float]]:
+    """:param path: a CSV written by :func:`write_intervals`
+    :return: one list per column"""
+    columns: dict[str, list[float]] = {name: [] for name in INTERVAL_FIELDS}
+    with path.open(newline="") as stream:
+        for row in csv.DictReader(stream):
+            for name in INTERVAL_FIELDS:
+                columns[name].append(float(row[name]))
+    return columns
+
+
+def _json_safe(value: Any) -> Any:
+    # JSON has no NaN: store it as null and read it back as NaN.
+    if isinstance(value, float) and math.isnan(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    return value
+
+
+def write_summary(path: pathlib.Path, summary: RunSummary) -> None:
+    """:param path: the JSON file
+    :param summary: the run's summary"""
+    path.write_text(json.dumps(_json_safe(dataclasses.asdict(summary)), indent=2) + "\n")
+
+
+def read_summary(path: pathlib.Path) -> RunSummary:
+    """:param path: a JSON file written by :func:`write_summary`"""
+    data = json.loads(path.read_text())
+
+    def nan(value: Any) -> Any:
+        if value is None:
+            return math.nan
+        if isinstance(value, dict):
+            return {k: nan(v) for k, v in value.items()}
+        return value
+
+    for key in ("final_velocity", "train"):
+        data[key] = nan(data[key])
+    if data["evaluation"] is not None:
+        data["evaluation"] = nan(data["evaluation"])
+    return RunSummary(**data)

@@ -1,0 +1,148 @@
+"""``results.csv`` and ``results.md``: per ground and agent, the mean and 95% interval over seeds of the
+final interval's velocity, the evaluation's velocity, distance, falls and cost of transport, and the
+budget and wall time of training."""
+
+from __future__ import annotations
+
+import csv
+import math
+import pathlib
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from humanoid_walk_cli.records import RunSummary
+from humanoid_walk_cli.stats import mean_ci
+
+_NAN = math.nan
+
+
+@dataclass(frozen=True)
+class Column:
+    """One measured quantity: one place for its CSV name, its markdown heading and how a run gives it.
+
+    :param key: the CSV column stem (``<key>_mean``, ``<key>_ci95``)
+    :param heading: the markdown heading
+    :param digits: decimals in the markdown
+    """
+
+    key: str
+    heading: str
+    digits: int
+
+    def value(self, run: RunSummary) -> float:
+        """The quantity of one run (NaN where it was not measured).
+
+        :param run: a run's summary
+        """
+        evaluation = run.evaluation or {}
+        return {
+            "final_velocity": run.final_velocity,
+            "eval_velocity": evaluation.get("forward_velocity", _NAN),
+            "eval_distance": evaluation.get("mean_distance", _NAN),
+            "eval_falls_per_min": evaluation.get("falls_per_min", _NAN),
+            "eval_cost_of_transport": evaluation.get("cost_of_transport", _NAN),
+            "train_falls_per_min": run.train.get("falls_per_min", _NAN),
+            "control_steps": float(run.control_steps),
+            "wall_time": run.wall_time,
+        }[self.key]
+
+
+COLUMNS = (
+    Column("final_velocity", "velocity, final interval (m/s)", 2),
+    Column("eval_velocity", "eval velocity (m/s)", 2),
+    Column("eval_distance", "eval distance / episode (m)", 1),
+    Column("eval_falls_per_min", "eval falls / min", 1),
+    Column("eval_cost_of_transport", "eval cost of transport", 2),
+    Column("train_falls_per_min", "training falls / min", 1),
+    Column("control_steps", "training control steps", 0),
+    Column("wall_time", "wall time (s)", 0),
+)
+
+
+@dataclass(frozen=True)
+class Row:
+    """One agent on one ground.
+
+    :param env_id: the env id
+    :param algo: the algo name
+    :param label: the agent's display name
+    :param seeds: number of runs
+    :param interrupted: runs stopped early
+    :param stats: per column key, (mean, 95% half-width)
+    """
+
+    env_id: str
+    algo: str
+    label: str
+    seeds: int
+    interrupted: int
+    stats: dict[str, tuple[float, float]]
+
+
+def rows(runs: Sequence[RunSummary], labels: dict[str, str]) -> list[Row]:
+    """Group runs by (env, algo), in the order they first appear.
+
+    :param runs: every run's summary
+    :param labels: algo name -> display name
+    """
+    groups: dict[tuple[str, str], list[RunSummary]] = {}
+    for run in runs:
+        groups.setdefault((run.env_id, run.algo), []).append(run)
+    out = []
+    for (env_id, algo), group in groups.items():
+        stats = {}
+        for column in COLUMNS:
+            mean, half = mean_ci([column.value(r) for r in group])
+            stats[column.key] = (float(mean), float(half))
+        out.append(Row(env_id, algo, labels.get(algo, algo), len(group), sum(r.interrupted for r in group), stats))
+    return out
+
+
+def write_csv(table: Sequence[Row], path: pathlib.Path) -> pathlib.Path:
+    """:param table: the rows
+    :param path: the CSV to write"""
+    with path.open("w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(
+            ["env_id", "algo", "seeds", "interrupted", *[f"{c.key}_{s}" for c in COLUMNS for s in ("mean", "ci95")]]
+        )
+        for row in table:
+            values = [v for c in COLUMNS for v in row.stats[c.key]]
+            writer.writerow([row.env_id, row.algo, row.seeds, row.interrupted, *[f"{v:.6g}" for v in values]])
+    return path
+
+
+def _cell(mean: float, half: float, digits: int) -> str:
+    if math.isnan(mean):
+        return "n/a"
+    if math.isnan(half):
+        return f"{mean:.{digits}f}"
+    return f"{mean:.{digits}f} ± {half:.{digits}f}"
+
+
+def markdown(table: Sequence[Row], header: str = "") -> str:
+    """The table as markdown, one block per ground.
+
+    :param table: the rows
+    :param header: lines put above the tables (command, seeds, budget, machine)
+    """
+    lines = [header.rstrip(), ""] if header else []
+    for env_id in dict.fromkeys(r.env_id for r in table):
+        lines += [f"### {env_id}", ""]
+        lines.append("| agent | seeds | " + " | ".join(c.heading for c in COLUMNS) + " |")
+        lines.append("|---|---|" + "---|" * len(COLUMNS))
+        for row in (r for r in table if r.env_id == env_id):
+            seeds = f"{row.seeds}" + (f" ({row.interrupted} interrupted)" if row.interrupted else "")
+            cells = [_cell(*row.stats[c.key], c.digits) for c in COLUMNS]
+            lines.append(f"| {row.label} | {seeds} | " + " | ".join(cells) + " |")
+        lines.append("")
+    lines.append("Each cell: mean ± half-width of the 95% interval over seeds (Student's t); one seed: no interval.")
+    return "\n".join(lines) + "\n"
+
+
+def write_markdown(table: Sequence[Row], path: pathlib.Path, header: str = "") -> pathlib.Path:
+    """:param table: the rows
+    :param path: the markdown file to write
+    :param header: lines above the tables"""
+    path.write_text(markdown(table, header))
+    return path

@@ -1,0 +1,307 @@
+"""One training run of one agent on one env, laid out as rl-baselines3-zoo lays it out:
+``<log_folder>/<algo>/<env>_<id>/`` holds the model zip, the Monitor CSVs, checkpoints, the config used
+(``<env>/config.yml``, ``<env>/args.yml``) and this project's measured records (``intervals.csv``,
+``summary.json``). Fixed policies (random, hand-coded) run through ``run_policy`` with the same records."""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import yaml
+from stable_baselines3.common.callbacks import CheckpointCallback
+from stable_baselines3.common.utils import get_latest_run_id
+from stable_baselines3.common.vec_env import VecEnv
+
+from humanoid_walk_cli.algos import AlgoSpec, get_algo
+from humanoid_walk_cli.envs import check_env_id, decision_interval, make_vec_env, normalise_env_kwargs
+from humanoid_walk_cli.hyperparams import RunSettings, read_entry, settings
+from humanoid_walk_cli.parsing import UsageError
+from humanoid_walk_cli.progress import ProgressVecEnv, StopRequested
+from humanoid_walk_cli.records import (
+    INTERVALS_FILE,
+    SUMMARY_FILE,
+    RunSummary,
+    summary_dict,
+    write_intervals,
+    write_summary,
+)
+from humanoid_walk_env.metrics import WalkingMetrics, WalkingMetricsCallback, run_policy
+
+#: Agent steps when neither ``-n`` nor the agent's YAML gives a budget (one aided episode is 1,000).
+DEFAULT_TIMESTEPS = 10_000
+#: The aid the paper's tree agent relied on ("constrained to not fall down") and findings.md needed.
+DEFAULT_ENV_KWARGS: dict[str, Any] = {"balance_assist": True}
+
+
+@dataclass
+class TrainConfig:
+    """Everything one run needs.
+
+    :param algo: an algo name of ``humanoid_walk_cli.algos.ALGOS``
+    :param env_id: ``HumanoidWalk-v0`` or ``HumanoidWalkSlippery-v0``
+    :param n_timesteps: training budget in agent steps (``learn``'s total_timesteps); None: the YAML's
+    :param control_steps: training budget in control steps of simulated time instead (``compare`` uses
+        it so that agents with different decision intervals get the same time); wins over n_timesteps
+    :param seed: random seed of the agent and the envs, or None
+    :param log_folder: the rl-zoo3 log folder
+    :param tensorboard_log: the tensorboard folder (runs go in ``<folder>/<env>/<algo>_s<seed>_<k>``), or None
+    :param env_kwargs: env keyword arguments on top of the defaults and the YAML's
+    :param hyperparams: overrides of the YAML entry
+    :param n_envs: parallel envs (None: the YAML's, else 1)
+    :param vec_env: ``"dummy"`` or ``"subproc"``
+    :param interval_seconds: simulated seconds per forward-velocity interval
+    :param eval_steps: control steps of deterministic evaluation after training (0: none)
+    :param save_freq: agent steps between checkpoints (<= 0: none)
+    :param run_id: the ``<env>_<id>`` folder number; None: one more than the latest
+    :param verbose: SB3's verbosity
+    """
+
+    algo: str
+    env_id: str
+    n_timesteps: int | None = None
+    control_steps: int | None = None
+    seed: int | None = None
+    log_folder: str = "logs"
+    tensorboard_log: str | None = None
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    hyperparams: dict[str, Any] = field(default_factory=dict)
+    n_envs: int | None = None
+    vec_env: str = "dummy"
+    interval_seconds: float = 10.0
+    eval_steps: int = 0
+    save_freq: int = -1
+    run_id: int | None = None
+    verbose: int = 0
+
+
+@dataclass
+class PreparedRun:
+    """A checked config, resolved against the agent's YAML entry.
+
+    :param config: the config as given
+    :param spec: the agent
+    :param settings: the merged settings
+    :param env_kwargs: the env's keyword arguments
+    :param run_dir: the run's folder
+    """
+
+    config: TrainConfig
+    spec: AlgoSpec
+    settings: RunSettings
+    env_kwargs: dict[str, Any]
+    run_dir: pathlib.Path
+
+
+def prepare(config: TrainConfig) -> PreparedRun:
+    """Check the config and resolve it (no env is built yet).
+
+    :param config: the run's config
+    :raises UsageError: bad input, naming the argument
+    """
+    spec = get_algo(config.algo)
+    check_env_id(config.env_id)
+    for name in ("n_timesteps", "control_steps"):
+        value = getattr(config, name)
+        if value is not None and value < 1:
+            raise UsageError(f"-n/--n-timesteps: must be >= 1 step, got {value}")
+    if config.eval_steps < 0:
+        raise UsageError(f"--eval-steps: must be >= 0, got {config.eval_steps}")
+    if not config.interval_seconds > 0:
+        raise UsageError(f"--interval: must be > 0 seconds, got {config.interval_seconds}")
+    run_settings = settings(read_entry(spec.hyperparams_path(), config.env_id), config.hyperparams)
+    if run_settings.env_wrapper is None:
+        run_settings.env_wrapper = spec.default_wrapper
+    env_kwargs = normalise_env_kwargs({**DEFAULT_ENV_KWARGS, **run_settings.env_kwargs, **config.env_kwargs})
+    if config.n_envs is not None:
+        run_settings.n_envs = config.n_envs
+    if run_settings.n_envs is None:
+        run_settings.n_envs = 1
+    if run_settings.n_envs < 1:
+        raise UsageError(f"--n-envs: must be >= 1, got {run_settings.n_envs}")
+    algo_dir = pathlib.Path(config.log_folder) / spec.name
+    run_id = config.run_id if config.run_id is not None else get_latest_run_id(str(algo_dir), config.env_id) + 1
+    return PreparedRun(config, spec, run_settings, env_kwargs, algo_dir / f"{config.env_id}_{run_id}")
+
+
+def _budget(run: PreparedRun, interval: int) -> int:
+    """Training agent steps (summed over envs), from the control-step budget, -n, the YAML or the default."""
+    if run.config.control_steps is not None:
+        return max(1, math.ceil(run.config.control_steps / interval))
+    if run.config.n_timesteps is not None:
+        return int(run.config.n_timesteps)
+    if run.settings.n_timesteps is not None:
+        return int(run.settings.n_timesteps)
+    return DEFAULT_TIMESTEPS
+
+
+def planned_control_steps(run: PreparedRun) -> int:
+    """Control steps the run will simulate (training and evaluation), for a progress bar's total.
+
+    :param run: the prepared run
+    """
+    interval = _wrapper_interval(run.settings.env_wrapper)
+    return _budget(run, interval) * interval + run.config.eval_steps
+
+
+def _wrapper_interval(env_wrapper: Any) -> int:
+    # Read from the spec without building an env (the progress bar needs it before the run starts).
+    items = [env_wrapper] if isinstance(env_wrapper, (str, dict)) else list(env_wrapper or [])
+    for item in items:
+        if isinstance(item, dict):
+            for kwargs in item.values():
+                if isinstance(kwargs, dict) and "decision_interval" in kwargs:
+                    return int(kwargs["decision_interval"])
+    return 1
+
+
+def _write_config(run: PreparedRun) -> None:
+    config_dir = run.run_dir / run.config.env_id
+    config_dir.mkdir(parents=True, exist_ok=True)
+    used = {
+        "algo": run.spec.name,
+        "env_id": run.config.env_id,
+        "policy": run.settings.policy,
+        "n_timesteps": run.settings.n_timesteps,
+        "env_wrapper": run.settings.env_wrapper,
+        "env_kwargs": run.env_kwargs,
+        "n_envs": run.settings.n_envs,
+        **run.settings.algo_kwargs,
+    }
+    (config_dir / "config.yml").write_text(yaml.safe_dump(used, sort_keys=False))
+    (config_dir / "args.yml").write_text(yaml.safe_dump(asdict(run.config), sort_keys=False))
+
+
+def build_venv(run: PreparedRun, n_envs: int, seed: int | None, monitor: bool) -> VecEnv:
+    """The run's VecEnv (its Monitor CSVs in the run folder if ``monitor``).
+
+    :param run: the prepared run
+    :param n_envs: number of envs
+    :param seed: seed of the first env
+    :param monitor: write Monitor CSVs
+    """
+    try:
+        return make_vec_env(
+            run.config.env_id,
+            run.env_kwargs,
+            run.settings.env_wrapper,
+            n_envs=n_envs,
+            seed=seed,
+            monitor_dir=str(run.run_dir) if monitor else None,
+            vec_env=run.config.vec_env,
+        )
+    except (TypeError, ValueError) as error:
+        if isinstance(error, UsageError):
+            raise
+        # The env or a wrapper rejected an argument (e.g. a negative friction): the user's input.
+        raise UsageError(f"--env-kwargs/--hyperparams: the env rejects {run.env_kwargs}: {error}") from error
+
+
+def _tb_run_dir(tb_root: str, name: str) -> str:
+    # The same numbering SB3 gives its own runs (<name>_1, <name>_2, ...), so every agent lines up.
+    return str(pathlib.Path(tb_root) / f"{name}_{get_latest_run_id(tb_root, name) + 1}")
+
+
+def execute(
+    run: PreparedRun,
+    report: Callable[[int], Any] | None = None,
+    should_stop: Callable[[], bool] | None = None,
+) -> RunSummary:
+    """Train (or, for a fixed policy, run), save, evaluate and write the records.
+
+    Ctrl-C (KeyboardInterrupt) or ``should_stop`` ends training early; the model trained so far is
+    saved in the run folder and the summary says ``interrupted``.
+
+    :param run: the prepared run
+    :param report: called with new control steps (progress), or None
+    :param should_stop: polled every step, or None
+    :return: the run's summary (also in ``summary.json``)
+    """
+    config, spec = run.config, run.spec
+    run.run_dir.mkdir(parents=True, exist_ok=True)
+    _write_config(run)
+    n_envs = int(run.settings.n_envs or 1)
+    venv = ProgressVecEnv(build_venv(run, n_envs, config.seed, monitor=True), report, should_stop)
+    interval = decision_interval(venv)
+    agent_steps = _budget(run, interval)
+    tb_root = None if config.tensorboard_log is None else str(pathlib.Path(config.tensorboard_log) / config.env_id)
+    tb_name = f"{spec.name}_s{config.seed}"
+    agent = spec.build(venv, run.settings, config.seed, tb_root)
+    model_path: str | None = None
+    metrics: WalkingMetrics | None = None
+    interrupted = False
+    start = time.perf_counter()
+    try:
+        if spec.learner:
+            callback = WalkingMetricsCallback(interval_seconds=config.interval_seconds)
+            callbacks: list[Any] = [callback]
+            if config.save_freq > 0:
+                callbacks.append(
+                    CheckpointCallback(max(config.save_freq // n_envs, 1), str(run.run_dir), name_prefix="rl_model")
+                )
+            try:
+                agent.learn(total_timesteps=agent_steps, callback=callbacks, tb_log_name=tb_name)  # type: ignore[attr-defined]
+            except (KeyboardInterrupt, StopRequested):
+                interrupted = True
+            metrics = callback.metrics
+            model_path = str(run.run_dir / f"{config.env_id}.zip")
+            agent.save(model_path)  # type: ignore[attr-defined]
+        else:
+            per_env = max(1, math.ceil(agent_steps * interval / n_envs))
+            log_dir = None if tb_root is None else _tb_run_dir(tb_root, tb_name)
+            try:
+                metrics = run_policy(agent, venv, per_env, log_dir, config.interval_seconds, True, config.seed)
+            except (KeyboardInterrupt, StopRequested):
+                interrupted = True
+    finally:
+        wall_time = time.perf_counter() - start
+        venv.flush()
+        venv.close()
+    evaluation = None
+    if config.eval_steps > 0 and not interrupted:
+        evaluation = evaluate(run, agent, report, should_stop)
+    summary = RunSummary(
+        algo=spec.name,
+        env_id=config.env_id,
+        seed=config.seed,
+        control_steps=venv.control_steps,
+        agent_steps=agent_steps,
+        wall_time=wall_time,
+        interrupted=interrupted,
+        final_velocity=metrics.intervals[-1].forward_velocity if metrics and metrics.intervals else math.nan,
+        train=summary_dict(metrics.summary()) if metrics is not None else {},
+        evaluation=evaluation,
+        model_path=model_path,
+    )
+    write_intervals(run.run_dir / INTERVALS_FILE, metrics.intervals if metrics is not None else [])
+    write_summary(run.run_dir / SUMMARY_FILE, summary)
+    return summary
+
+
+def evaluate(
+    run: PreparedRun,
+    agent: Any,
+    report: Callable[[int], Any] | None = None,
+    should_stop: Callable[[], bool] | None = None,
+) -> dict[str, float] | None:
+    """Deterministic evaluation on a fresh env with its own seed; None if it was interrupted.
+
+    :param run: the prepared run
+    :param agent: the trained agent
+    :param report: progress, or None
+    :param should_stop: polled every step, or None
+    """
+    seed = None if run.config.seed is None else run.config.seed + 10_000
+    venv = ProgressVecEnv(build_venv(run, 1, seed, monitor=False), report, should_stop)
+    try:
+        metrics = run_policy(agent, venv, run.config.eval_steps, None, run.config.interval_seconds, True, seed)
+    except (KeyboardInterrupt, StopRequested):
+        return None
+    finally:
+        venv.flush()
+        venv.close()
+    return summary_dict(metrics.summary())
