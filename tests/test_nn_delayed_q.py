@@ -1,0 +1,193 @@
+"""NNDelayedQ in the real env with the real hand-coded gait as teacher: imitation, phase 2, logs,
+save/load, options and bad arguments. Budgets are CI-sized (a few thousand control steps)."""
+
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import torch as th
+from stable_baselines3.common.callbacks import BaseCallback
+from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+import humanoid_walk_env  # noqa: F401  (registers the ids)
+from humanoid_walk_env.wrappers import SAGITTAL_LEG_JOINTS, ScaledControllerActions
+from tree_agents.nn_delayed_q import NNDelayedQ, wrap_for_nn_delayed_q
+
+
+class CountSteps(BaseCallback):
+    def __init__(self) -> None:
+        super().__init__()
+        self.calls = 0
+        self.started = self.ended = False
+
+    def _on_training_start(self) -> None:
+        self.started = True
+
+    def _on_step(self) -> bool:
+        self.calls += 1
+        return True
+
+    def _on_training_end(self) -> None:
+        self.ended = True
+
+
+def scaled_wrapper(env: gym.Env) -> ScaledControllerActions:
+    while not isinstance(env, ScaledControllerActions):
+        env = env.env
+    return env
+
+
+def scalar_tags(log_dir: Path) -> set[str]:
+    tags: set[str] = set()
+    for event_file in log_dir.rglob("events.out.tfevents.*"):
+        accumulator = EventAccumulator(str(event_file))
+        accumulator.Reload()
+        tags |= set(accumulator.Tags()["scalars"])
+    return tags
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    """A model past both phases on the slippery ground, with its tensorboard run and step counter."""
+    log_dir = tmp_path_factory.mktemp("tb")
+    counter = CountSteps()
+    model = NNDelayedQ(
+        "NNDelayedQPolicy",
+        "HumanoidWalkSlippery-v0",
+        seed=0,
+        delay=5,
+        imitation_chunk_size=500,
+        tensorboard_log=str(log_dir),
+    )
+    model.learn(2000, callback=counter, imitation_fraction=0.5, log_interval=1)
+    return model, log_dir, counter
+
+
+def test_imitation_error_ends_well_below_predicting_the_mean():
+    th.manual_seed(0)
+    model = NNDelayedQ("NNDelayedQPolicy", "HumanoidWalkSlippery-v0", seed=0, walking_metrics=False)
+    model.learn(3000, imitation_fraction=1.0)
+    first_steps, _, first = model.imitation_history[0]
+    last_steps, last_mse, last = model.imitation_history[-1]
+    assert first_steps == 500 and last_steps == 3000
+    # Relative MSE 1.0 is the error of always predicting the mean step.
+    assert np.all(first > 0.5), first
+    assert np.all(last < 0.3), last
+    assert np.all(last_mse < 1e-2)  # rad^2 per step: the steps are a few hundredths of a radian
+    # The budget ran out before the (strict) default threshold was met: phase 1 is over all the same.
+    assert model.imitation_done and not model.imitation_converged
+
+
+def test_phase_two_runs_and_logs(trained):
+    model, log_dir, counter = trained
+    assert model.imitation_done
+    assert counter.started and counter.ended and counter.calls == 2000 == model.num_timesteps
+    # The Q-learner was updated, from its all-zero start.
+    assert np.count_nonzero(model.q_table) > 0
+    assert model.q_table.shape == (model.encoder.n_states, 6, 3)
+    # Phase 2 drove the env with the nets, not the teacher.
+    assert scaled_wrapper(model.get_env().envs[0]).controller.nets is model.policy.nets
+    tags = scalar_tags(log_dir)
+    for joint in SAGITTAL_LEG_JOINTS:
+        assert f"imitation/{joint}_mse" in tags
+    for key in ("rollout/ep_rew_mean", "rollout/ep_len_mean", "rollout/exploration_rate", "time/fps"):
+        assert key in tags, sorted(tags)
+    assert any(tag.startswith("walk/") for tag in tags), sorted(tags)
+
+
+def rollout(model: NNDelayedQ, env: gym.Env, seed: int, n_steps: int) -> tuple[np.ndarray, np.ndarray]:
+    obs, _ = env.reset(seed=seed)
+    observations, actions = [], []
+    for _ in range(n_steps):
+        action, _ = model.predict(obs, deterministic=True)
+        observations.append(obs.copy())
+        actions.append(np.asarray(action).copy())
+        obs, _, terminated, truncated, _ = env.step(action)
+        if terminated or truncated:
+            obs, _ = env.reset()
+    return np.array(observations), np.array(actions)
+
+
+def test_save_load_gives_identical_actions(trained, tmp_path):
+    model, _, _ = trained
+    path = tmp_path / "nn_delayed_q.zip"
+    model.save(path)
+    loaded = NNDelayedQ.load(path, env=wrap_for_nn_delayed_q("HumanoidWalkSlippery-v0"))
+    np.testing.assert_array_equal(loaded.q_table, model.q_table)
+    assert loaded.imitation_done and loaded.delay == 5
+    assert loaded.policy.nets is not model.policy.nets
+    np.testing.assert_array_equal(loaded.policy.nets.max_steps, model.policy.nets.max_steps)
+    # Two fresh envs, one driven by the saved nets, one by the loaded ones (installed by load):
+    # the same seed then gives the same walk, scale choice by scale choice.
+    env_a = wrap_for_nn_delayed_q("HumanoidWalkSlippery-v0")
+    env_a.controller = model.make_controller()
+    env_b = loaded.get_env().envs[0]
+    assert scaled_wrapper(env_b).controller.nets is loaded.policy.nets
+    obs_a, act_a = rollout(model, env_a, seed=3, n_steps=300)
+    obs_b, act_b = rollout(loaded, env_b, seed=3, n_steps=300)
+    np.testing.assert_array_equal(act_a, act_b)
+    np.testing.assert_array_equal(obs_a, obs_b)
+    assert len(np.unique(act_a.reshape(len(act_a), -1), axis=0)) > 1  # the table is really consulted
+    features = loaded.reader.features(obs_a, obs_a[:, -1])
+    np.testing.assert_array_equal(loaded.policy.nets.predict_steps(features), model.policy.nets.predict_steps(features))
+    # A loaded model predicts without any env, from the saved table alone.
+    bare = NNDelayedQ.load(path)
+    np.testing.assert_array_equal(bare.predict(obs_a, deterministic=True)[0], act_a)
+
+
+def test_zero_table_breaks_ties_at_random_when_exploring_and_to_scale_one_when_greedy():
+    model = NNDelayedQ("NNDelayedQPolicy", "HumanoidWalk-v0", seed=0)
+    obs = model.get_env().reset()
+    greedy = np.array([model.predict(obs, deterministic=True)[0] for _ in range(5)])
+    assert np.all(greedy == model.unit_action)  # 1.0 is scales[1]
+    model.exploration_rate = 0.0
+    explored = np.array([model.predict(obs, deterministic=False)[0] for _ in range(200)])
+    assert set(np.unique(explored)) == {0, 1, 2}
+
+
+def test_options_past_the_paper_run():
+    model = NNDelayedQ(
+        "NNDelayedQPolicy",
+        "HumanoidWalk-v0",
+        seed=1,
+        coordinated=True,
+        phase_encoding="sincos",
+        lean_thresholds=(-0.1, 0.1),
+        imitation_chunk_size=300,
+        walking_metrics=False,
+    )
+    assert model.action_space == gym.spaces.Discrete(3**6)
+    assert model.reader.n_inputs == 10
+    model.learn(1200, imitation_fraction=0.5)
+    assert model.imitation_done
+    assert model.q_table.shape == (model.encoder.gait.n_states * 3, 1, 729)
+    assert np.count_nonzero(model.q_table) > 0
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "argument"),
+    [
+        ({"delay": 0}, "delay"),
+        ({"delay": 2.5}, "delay"),
+        ({"joints": ["right_hip_y", "no_such_joint"]}, "joints"),
+        ({"scales": (0.0, 1.0, 1.2)}, "scales"),
+        ({"scales": (-0.8, 1.0)}, "scales"),
+        ({"scales": (0.8, 1.2)}, "scales"),
+        ({"phase_encoding": "fourier"}, "phase_encoding"),
+        ({"imitation_fraction": 1.5}, "imitation_fraction"),
+        ({"gamma": 2.0}, "gamma"),
+        ({"lean_thresholds": (0.1, -0.1)}, "lean_thresholds"),
+    ],
+)
+def test_bad_arguments_raise_value_errors_naming_them(kwargs, argument):
+    with pytest.raises(ValueError, match=argument):
+        NNDelayedQ("NNDelayedQPolicy", "HumanoidWalk-v0", **kwargs)
+
+
+def test_a_wrapped_env_must_agree_with_the_arguments():
+    env = wrap_for_nn_delayed_q("HumanoidWalk-v0")
+    with pytest.raises(ValueError, match="coordinated"):
+        NNDelayedQ("NNDelayedQPolicy", env, coordinated=True)
+    with pytest.raises(ValueError, match="scales"):
+        NNDelayedQ("NNDelayedQPolicy", env, scales=(0.5, 1.0, 1.5))

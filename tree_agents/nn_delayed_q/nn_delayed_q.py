@@ -1,0 +1,565 @@
+"""NNDelayedQ: the paper's second approach (section 4), per-joint neural nets that imitate a hand-coded
+gait, whose commands a delayed tabular Q-learner then scales up or down.
+
+Phase 1 (imitation): the teacher drives the env through ``ScaledControllerActions`` at scale 1.0
+(respawning after falls through the VecEnv's auto-reset); one net per controlled joint learns the
+teacher's step for the joint from (cycle phase, foot contacts, joint angles), chunk by chunk, until
+every joint's held-out error is below a threshold or the phase's budget is spent.
+
+Phase 2 (delayed Q-learning): the nets become the wrapper's controller and a Q-learner picks each
+joint's scale from the paper's discrete state, updated with the reward ``delay`` steps later:
+Q(s_t, a_t) += alpha * (r_{t+delay} + gamma * max_a Q(s_{t+delay}, a) - Q(s_t, a_t)).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Sequence
+from typing import Any, ClassVar, TypeVar
+
+import gymnasium as gym
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.policies import BasePolicy
+from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
+from stable_baselines3.common.utils import LinearSchedule, safe_mean
+from stable_baselines3.common.vec_env import VecEnv
+
+from humanoid_walk_env.metrics import WalkingMetricsCallback
+from tree_agents.nn_delayed_q.controller import FeatureReader, NetController
+from tree_agents.nn_delayed_q.delayed_q import (
+    DelayedTransitions,
+    encode_joint_actions,
+    epsilon_greedy_actions,
+    q_update,
+)
+from tree_agents.nn_delayed_q.imitation import ImitationPhase
+from tree_agents.nn_delayed_q.imitation_trainer import ImitationTrainer
+from tree_agents.nn_delayed_q.make_env import wrap_for_nn_delayed_q
+from tree_agents.nn_delayed_q.nets import n_phase_features
+from tree_agents.nn_delayed_q.policies import NNDelayedQPolicy
+from tree_agents.nn_delayed_q.q_state import QStateEncoder
+
+SelfNNDelayedQ = TypeVar("SelfNNDelayedQ", bound="NNDelayedQ")
+
+
+def _check_fraction(name: str, value: float) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)) or not 0.0 <= value <= 1.0:
+        raise ValueError(f"{name} must be a number in [0, 1], got {value!r}")
+    return float(value)
+
+
+def _check_int(name: str, value: int, minimum: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def _check_positive(name: str, value: float) -> float:
+    if not isinstance(value, (int, float, np.floating)) or not np.isfinite(value) or value <= 0:
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    return float(value)
+
+
+class NNDelayedQ(BaseAlgorithm):
+    """
+    Per-joint imitation nets with a delayed Q-learner over their scales (Hulsizer, Houck and Reid,
+    *Two Approaches for Learning Humanoid Walking*, section 4).
+
+    The env must be (or is wrapped here into) ``ScaledControllerActions`` with ``append_phase=True``:
+    a HumanoidWalk env id, a ``gymnasium.Env`` or a VecEnv of such wrapped envs. A raw env or id is
+    wrapped with the hand-coded gait (``baselines.HandCodedGait``) as teacher and the arguments
+    ``joints``, ``scales``, ``coordinated`` and ``decision_interval``; a wrapped env brings its own
+    (then those arguments must be None or agree with it).
+
+    :param policy: ``"NNDelayedQPolicy"`` (alias ``"MlpPolicy"``) or the class
+    :param env: the environment, see above
+    :param learning_rate: the Q-learner's alpha, a float or a schedule of the remaining progress
+    :param gamma: discount factor per agent step
+    :param delay: steps between an action and the reward credited to it (the paper's delay), >= 1
+    :param exploration_fraction: fraction of phase 2 over which epsilon decays
+    :param exploration_initial_eps: epsilon at the start of phase 2
+    :param exploration_final_eps: epsilon after the decay
+    :param imitation_fraction: default share of ``learn``'s budget for phase 1 (unused budget passes on)
+    :param imitation_threshold: phase 1 ends once every joint's held-out MSE is below this fraction of
+        the MSE of predicting the mean step
+    :param imitation_learning_rate: Adam's step size for the nets
+    :param imitation_batch_size: examples per Adam step
+    :param imitation_chunk_size: examples per chunk (scored, logged, then trained on)
+    :param imitation_gradient_steps: Adam steps after each chunk
+    :param imitation_max_examples: newest examples kept for training
+    :param hidden_sizes: the nets' sigmoid layers (the paper: (9, 3))
+    :param phase_encoding: the nets' cycle-phase input, ``"linear"`` (the paper's t / cycle) or
+        ``"sincos"`` (no jump at the cycle's wrap)
+    :param phase_bin_steps: control steps per cycle-phase bin of the Q-state (the paper: 10)
+    :param lean_thresholds: torso pitch thresholds (rad) that add the lean to the Q-state, or None
+        (the paper's state)
+    :param teacher: the controller to imitate when wrapping a raw env (default: the hand-coded gait)
+    :param joints: the joints the nets drive (default: the six sagittal hip, knee and ankle joints)
+    :param scales: the scales a Q action picks among (default: the paper's (0.8, 1.0, 1.2)); must
+        contain 1.0, the teacher's own speed in phase 1
+    :param coordinated: one Q action over all joints' scales (3 ** 6 actions) instead of one per joint
+    :param decision_interval: control steps per agent step when wrapping a raw env
+    :param walking_metrics: add ``humanoid_walk_env.metrics.WalkingMetricsCallback`` to ``learn``
+    :param stats_window_size: episodes averaged in the rollout logs
+    :param tensorboard_log: tensorboard directory, or None
+    :param policy_kwargs: extra arguments of the policy
+    :param verbose: 0 silent, 1 training logs, 2 debug
+    :param seed: seed of the Q-learner's and the nets' random numbers
+    :param device: torch device (the nets are tiny: "cpu")
+    :param _init_setup_model: build the nets and tables now (SB3's load passes False)
+    """
+
+    policy_aliases: ClassVar[dict[str, type[BasePolicy]]] = {
+        "NNDelayedQPolicy": NNDelayedQPolicy,
+        "MlpPolicy": NNDelayedQPolicy,
+    }
+    policy: NNDelayedQPolicy
+
+    def __init__(
+        self,
+        policy: str | type[NNDelayedQPolicy],
+        env: GymEnv | str | None,
+        learning_rate: float | Schedule = 0.1,
+        gamma: float = 0.95,
+        delay: int = 10,
+        exploration_fraction: float = 0.5,
+        exploration_initial_eps: float = 0.2,
+        exploration_final_eps: float = 0.02,
+        imitation_fraction: float = 0.3,
+        imitation_threshold: float = 0.02,
+        imitation_learning_rate: float = 1e-2,
+        imitation_batch_size: int = 256,
+        imitation_chunk_size: int = 500,
+        imitation_gradient_steps: int = 200,
+        imitation_max_examples: int = 200_000,
+        hidden_sizes: Sequence[int] = (9, 3),
+        phase_encoding: str = "linear",
+        phase_bin_steps: int = 10,
+        lean_thresholds: Sequence[float] | None = None,
+        teacher: Any = None,
+        joints: Sequence[str] | None = None,
+        scales: Sequence[float] | None = None,
+        coordinated: bool | None = None,
+        decision_interval: int = 1,
+        walking_metrics: bool = True,
+        stats_window_size: int = 100,
+        tensorboard_log: str | None = None,
+        policy_kwargs: dict[str, Any] | None = None,
+        verbose: int = 0,
+        seed: int | None = None,
+        device: th.device | str = "cpu",
+        _init_setup_model: bool = True,
+    ) -> None:
+        # Arguments first, so that a bad one fails before any env is built.
+        if not callable(learning_rate):
+            _check_positive("learning_rate", learning_rate)
+        self.delay = _check_int("delay", delay, 1)
+        if not isinstance(gamma, (int, float, np.floating)) or not 0.0 <= gamma <= 1.0:
+            raise ValueError(f"gamma must be a number in [0, 1], got {gamma!r}")
+        self.gamma = float(gamma)
+        self.exploration_fraction = _check_fraction("exploration_fraction", exploration_fraction)
+        self.exploration_initial_eps = _check_fraction("exploration_initial_eps", exploration_initial_eps)
+        self.exploration_final_eps = _check_fraction("exploration_final_eps", exploration_final_eps)
+        self.imitation_fraction = _check_fraction("imitation_fraction", imitation_fraction)
+        self.imitation_threshold = _check_positive("imitation_threshold", imitation_threshold)
+        self.imitation_learning_rate = _check_positive("imitation_learning_rate", imitation_learning_rate)
+        self.imitation_batch_size = _check_int("imitation_batch_size", imitation_batch_size, 1)
+        self.imitation_chunk_size = _check_int("imitation_chunk_size", imitation_chunk_size, 1)
+        self.imitation_gradient_steps = _check_int("imitation_gradient_steps", imitation_gradient_steps, 0)
+        self.imitation_max_examples = _check_int("imitation_max_examples", imitation_max_examples, 1)
+        if len(hidden_sizes) == 0 or any(
+            isinstance(h, bool) or not isinstance(h, (int, np.integer)) or h < 1 for h in hidden_sizes
+        ):
+            raise ValueError(f"hidden_sizes must be a non-empty sequence of integers >= 1, got {hidden_sizes!r}")
+        self.hidden_sizes = tuple(int(h) for h in hidden_sizes)
+        try:
+            n_phase_features(phase_encoding)
+        except ValueError:
+            raise ValueError(f"phase_encoding must be 'linear' or 'sincos', got {phase_encoding!r}") from None
+        self.phase_encoding = phase_encoding
+        self.phase_bin_steps = _check_int("phase_bin_steps", phase_bin_steps, 1)
+        self.lean_thresholds = None if lean_thresholds is None else tuple(float(t) for t in lean_thresholds)
+        if scales is not None:
+            scales_array = np.asarray(scales, dtype=np.float64)
+            if scales_array.ndim != 1 or len(scales_array) == 0 or np.any(~np.isfinite(scales_array)):
+                raise ValueError(f"scales must be a non-empty sequence of finite numbers, got {scales!r}")
+            if np.any(scales_array <= 0):
+                raise ValueError(f"scales must all be > 0, got {list(scales)}")
+            if not np.any(np.isclose(scales_array, 1.0)):
+                raise ValueError(f"scales must contain 1.0 (phase 1 follows the teacher unscaled), got {list(scales)}")
+        self.walking_metrics = bool(walking_metrics)
+
+        if isinstance(env, str) or (isinstance(env, gym.Env) and not _is_scaled(env)):
+            env = wrap_for_nn_delayed_q(
+                env,
+                teacher=teacher,
+                joints=joints,
+                scales=scales,
+                coordinated=bool(coordinated),
+                decision_interval=decision_interval,
+            )
+        super().__init__(
+            policy,
+            env,
+            learning_rate=learning_rate,
+            policy_kwargs=policy_kwargs,
+            stats_window_size=stats_window_size,
+            tensorboard_log=tensorboard_log,
+            verbose=verbose,
+            device=device,
+            support_multi_env=True,
+            seed=seed,
+            supported_action_spaces=(spaces.MultiDiscrete, spaces.Discrete),
+        )
+        self.teacher: Any = None
+        self.q_table: np.ndarray | None = None
+        self.imitation_done = False  # phase 1 is over (converged or out of budget)
+        self.imitation_converged = False  # phase 1 met its threshold
+        # (timesteps, per-joint held-out MSE, the same relative to the mean) after every chunk
+        self.imitation_history: list[tuple[int, np.ndarray, np.ndarray]] = []
+        self.exploration_rate = self.exploration_initial_eps
+        if self.env is not None:
+            self._read_env(self.env, joints, scales, coordinated)
+        if _init_setup_model:
+            self._setup_model()
+
+    # --- set-up ---------------------------------------------------------------------------------
+
+    def _read_env(
+        self,
+        env: VecEnv,
+        joints: Sequence[str] | None = None,
+        scales: Sequence[float] | None = None,
+        coordinated: bool | None = None,
+    ) -> None:
+        """Take the action set, the cycle and the teacher from the VecEnv's ScaledControllerActions."""
+        try:
+            controller = env.get_attr("controller")[0]
+            env_scales = np.asarray(env.get_attr("scales")[0], dtype=np.float64)
+            env_joints = tuple(env.get_attr("controlled_joints")[0])
+        except AttributeError as error:
+            raise ValueError(f"env must be wrapped in ScaledControllerActions ({error})") from None
+        if not env.get_attr("append_phase")[0]:
+            raise ValueError("env's ScaledControllerActions must have append_phase=True (the Q-state bins it)")
+        if joints is not None and tuple(joints) != env_joints:
+            raise ValueError(f"joints {list(joints)} differ from the env's wrapper's {list(env_joints)}")
+        if scales is not None and not np.allclose(np.asarray(scales, dtype=np.float64), env_scales):
+            raise ValueError(f"scales {list(scales)} differ from the env's wrapper's {list(env_scales)}")
+        env_coordinated = bool(env.get_attr("coordinated")[0])
+        if coordinated is not None and bool(coordinated) != env_coordinated:
+            raise ValueError(f"coordinated={coordinated} differs from the env's wrapper's {env_coordinated}")
+        if not np.any(np.isclose(env_scales, 1.0)):
+            raise ValueError(f"scales must contain 1.0 (phase 1 follows the teacher unscaled), got {list(env_scales)}")
+        self.teacher = controller.teacher if isinstance(controller, NetController) else controller
+        self.scales = env_scales
+        self.joint_names = env_joints
+        self.joint_index = np.asarray(env.get_attr("joint_index")[0], dtype=np.int64)
+        self.coordinated = env_coordinated
+        self.cycle_steps = int(env.get_attr("cycle_steps")[0])
+        self.observation_names = tuple(env.get_attr("observation_names")[0])
+
+    def _setup_model(self) -> None:
+        self._setup_lr_schedule()
+        self.set_random_seed(self.seed)
+        self._rng = np.random.default_rng(self.seed)
+        self.reader = FeatureReader(self.observation_names, self.joint_names, self.phase_encoding)
+        self.policy = self.policy_class(  # type: ignore[assignment]
+            self.observation_space,
+            self.action_space,
+            self.lr_schedule,
+            joint_names=self.joint_names,
+            n_inputs=self.reader.n_inputs,
+            hidden_sizes=self.hidden_sizes,
+            **self.policy_kwargs,
+        ).to(self.device)
+        self.encoder = QStateEncoder(
+            self.observation_names, self.cycle_steps, self.phase_bin_steps, self.lean_thresholds
+        )
+        n_scales, n_joints = len(self.scales), len(self.joint_names)
+        n_heads, n_actions = (1, n_scales**n_joints) if self.coordinated else (n_joints, n_scales)
+        unit = int(np.argmin(np.abs(self.scales - 1.0)))
+        self.unit_action = (
+            int(encode_joint_actions(np.full((1, n_joints), unit), n_scales)[0]) if self.coordinated else unit
+        )
+        # SB3's load restores the saved attributes before calling this: keep a loaded table.
+        if self.q_table is None:
+            self.q_table = np.zeros((self.encoder.n_states, n_heads, n_actions))
+        expected = (self.encoder.n_states, n_heads, n_actions)
+        if self.q_table.shape != expected:
+            raise ValueError(f"q_table has shape {self.q_table.shape}, the settings need {expected}")
+        self.policy.set_q(self.q_table, self.encoder, self.unit_action, n_scales)
+        # A zero fraction means "no decay": LinearSchedule would divide by it.
+        self.exploration_schedule = LinearSchedule(
+            self.exploration_final_eps if self.exploration_fraction == 0 else self.exploration_initial_eps,
+            self.exploration_final_eps,
+            max(self.exploration_fraction, 1e-9),
+        )
+        if self.env is not None:
+            self._install_controllers()
+
+    def _install_controllers(self) -> None:
+        """Give every env the controller of the current phase: the teacher, then the nets."""
+        assert self.env is not None
+        if self.imitation_done:
+            if self.teacher is None:
+                raise ValueError("env's controller has no teacher to propose the joints the nets do not drive")
+            controller = self.make_controller()
+        else:
+            controller = self.teacher
+        # Not VecEnv.set_attr: SB3's sets the attribute on the outermost wrapper (the Monitor), where
+        # ScaledControllerActions never reads it. Gymnasium's set_wrapper_attr finds the wrapper that
+        # owns it, also inside subprocess workers.
+        self.env.env_method("set_wrapper_attr", "controller", controller)
+
+    def make_controller(self, teacher: Any = None) -> NetController:
+        """
+        The nets as a ``ScaledControllerActions`` controller, e.g. to build an evaluation env:
+        ``ScaledControllerActions(env, model.make_controller(), ...)``.
+
+        :param teacher: proposes the joints the nets do not drive; default: the model's teacher
+        """
+        teacher = self.teacher if teacher is None else teacher
+        return NetController(teacher, self.policy.nets, self.reader, self.joint_index)
+
+    def set_env(self, env: GymEnv, force_reset: bool = True) -> None:
+        super().set_env(env, force_reset)
+        assert self.env is not None
+        teacher = self.teacher
+        self._read_env(self.env)
+        self.teacher = self.teacher if self.teacher is not None else teacher
+        self._install_controllers()
+
+    def set_parameters(self, load_path_or_dict: Any, exact_match: bool = True, device: Any = "auto") -> None:
+        super().set_parameters(load_path_or_dict, exact_match=exact_match, device=device)
+        # Envs in subprocesses hold a copy of the nets: send them the loaded weights.
+        if self.env is not None:
+            self._install_controllers()
+
+    def _excluded_save_params(self) -> list[str]:
+        # The teacher lives in the env; the rest is rebuilt by _setup_model or by learn.
+        return [
+            *super()._excluded_save_params(),
+            "teacher",
+            "reader",
+            "encoder",
+            "exploration_schedule",
+            "_imitation",
+            "_transitions",
+            "_rng",
+        ]
+
+    # --- acting ---------------------------------------------------------------------------------
+
+    def predict(
+        self,
+        observation: np.ndarray | dict[str, np.ndarray],
+        state: tuple[np.ndarray, ...] | None = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = False,
+    ) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None]:
+        """
+        The scales to take: greedy (ties go to scale 1.0, i.e. the nets unchanged) when
+        ``deterministic``, else epsilon-greedy with the current exploration rate and random ties.
+        The cycle phase is part of the observation, so no recurrent state is needed.
+
+        :param observation: one wrapped observation or a batch
+        :param state: unused
+        :param episode_start: unused
+        :param deterministic: greedy actions
+        :return: (actions, None)
+        """
+        if deterministic:
+            return self.policy.predict(observation, state, episode_start, deterministic)
+        obs = np.asarray(observation)
+        single = obs.ndim == 1
+        head_actions = self._explore(np.atleast_2d(obs), self.exploration_rate)
+        actions = head_actions[:, 0] if self.coordinated else head_actions
+        return (actions[0] if single else actions), None
+
+    def _explore(self, observations: np.ndarray, epsilon: float) -> np.ndarray:
+        assert self.q_table is not None
+        rows = self.q_table[self.encoder.encode(observations)]
+        return epsilon_greedy_actions(rows, epsilon, self._rng)
+
+    # --- learning -------------------------------------------------------------------------------
+
+    def learn(
+        self: SelfNNDelayedQ,
+        total_timesteps: int,
+        callback: MaybeCallback = None,
+        log_interval: int = 4,
+        tb_log_name: str = "NNDelayedQ",
+        reset_num_timesteps: bool = True,
+        progress_bar: bool = False,
+        imitation_fraction: float | None = None,
+    ) -> SelfNNDelayedQ:
+        """
+        Run phase 1 (imitation, unless already done) and then phase 2 (delayed Q-learning).
+
+        :param total_timesteps: env steps of both phases together
+        :param callback: callback(s) called at every step of both phases
+        :param log_interval: phase 2 dumps its logs every ``log_interval`` episodes (phase 1 after
+            every chunk)
+        :param tb_log_name: name of the tensorboard run
+        :param reset_num_timesteps: restart the step counter (and the envs)
+        :param progress_bar: show a tqdm/rich progress bar
+        :param imitation_fraction: share of ``total_timesteps`` for phase 1; default: the model's
+        :return: the trained model
+        """
+        fraction = self.imitation_fraction if imitation_fraction is None else imitation_fraction
+        fraction = _check_fraction("imitation_fraction", fraction)
+        th.set_num_threads(1)  # tiny nets: one thread is faster, and leaves the other core to physics
+        callbacks = [] if callback is None else (list(callback) if isinstance(callback, list) else [callback])
+        if self.walking_metrics:
+            callbacks.append(WalkingMetricsCallback())
+        start_steps = 0 if reset_num_timesteps else self.num_timesteps
+        total_timesteps, callback = self._setup_learn(
+            total_timesteps, callbacks, reset_num_timesteps, tb_log_name, progress_bar
+        )
+        callback.on_training_start(locals(), globals())
+        assert self.env is not None
+
+        if not self.imitation_done:
+            self._install_controllers()
+            budget_end = start_steps + round(fraction * (total_timesteps - start_steps))
+            if not self._imitate(budget_end, total_timesteps, callback):
+                callback.on_training_end()
+                return self
+            self.imitation_done = True
+            self._install_controllers()
+        self._delayed_q_learning(total_timesteps, callback, log_interval)
+        callback.on_training_end()
+        return self
+
+    def _step_env(self, actions: np.ndarray, callback: BaseCallback, local_vars: dict[str, Any]) -> tuple:
+        assert self.env is not None
+        new_obs, rewards, dones, infos = self.env.step(actions)
+        self.num_timesteps += self.env.num_envs
+        self._update_info_buffer(infos, dones)
+        local_vars.update(new_obs=new_obs, rewards=rewards, dones=dones, infos=infos, actions=actions)
+        callback.update_locals(local_vars)
+        keep_going = callback.on_step()
+        return new_obs, rewards, dones, infos, keep_going
+
+    def _imitate(self, budget_end: int, total_timesteps: int, callback: BaseCallback) -> bool:
+        """Phase 1 until converged or ``budget_end`` steps; False if a callback stopped training."""
+        assert self.env is not None
+        trainer = ImitationTrainer(
+            self.policy.nets,
+            learning_rate=self.imitation_learning_rate,
+            batch_size=self.imitation_batch_size,
+            max_examples=self.imitation_max_examples,
+            seed=self.seed,
+        )
+        self._imitation = ImitationPhase(
+            trainer,
+            self.teacher,
+            self.reader,
+            self.joint_index,
+            chunk_size=self.imitation_chunk_size,
+            gradient_steps=self.imitation_gradient_steps,
+            threshold=self.imitation_threshold,
+        )
+        unit = np.full((self.env.num_envs, *self.action_space.shape), self.unit_action, dtype=np.int64)
+        if self.coordinated:
+            unit = unit.reshape(self.env.num_envs)
+        valid = np.ones(self.env.num_envs, dtype=bool)
+        while self.num_timesteps < budget_end:
+            chunk_full = self._imitation.add(self._last_obs, valid)
+            new_obs, _, _, _, keep_going = self._step_env(unit, callback, {})
+            self._last_obs = new_obs
+            self._update_current_progress_remaining(self.num_timesteps, total_timesteps)
+            if not keep_going:
+                return False
+            if chunk_full:
+                mse, relative = self._imitation.finish_chunk()
+                self.imitation_history.append((self.num_timesteps, mse, relative))
+                for name, value, rel in zip(self.joint_names, mse, relative):
+                    self.logger.record(f"imitation/{name}_mse", float(value))
+                    self.logger.record(f"imitation/{name}_relative_mse", float(rel))
+                self.logger.record("imitation/examples", trainer.n_examples)
+                self._dump_time_logs()
+                if self._imitation.converged:
+                    self.imitation_converged = True
+                    break
+        return True
+
+    def _delayed_q_learning(self, total_timesteps: int, callback: BaseCallback, log_interval: int) -> None:
+        assert self.env is not None and self.q_table is not None
+        n_envs = self.env.num_envs
+        n_heads = self.q_table.shape[1]
+        self._transitions = DelayedTransitions(n_envs, n_heads, self.delay)
+        phase_start = self.num_timesteps
+        phase_steps = max(total_timesteps - phase_start, 1)
+        td_errors: list[float] = []
+        while self.num_timesteps < total_timesteps:
+            progress_remaining = 1.0 - (self.num_timesteps - phase_start) / phase_steps
+            self.exploration_rate = self.exploration_schedule(progress_remaining)
+            alpha = float(self.lr_schedule(progress_remaining))
+            states = self.encoder.encode(self._last_obs)
+            head_actions = epsilon_greedy_actions(self.q_table[states], self.exploration_rate, self._rng)
+            actions = head_actions[:, 0] if self.coordinated else head_actions
+            new_obs, rewards, dones, infos, keep_going = self._step_env(actions, callback, {})
+            # The state an episode really ended in, not the next episode's first one.
+            next_obs = np.array(new_obs, copy=True)
+            truncated = np.zeros(n_envs, dtype=bool)
+            for i in np.flatnonzero(dones):
+                next_obs[i] = infos[i]["terminal_observation"]
+                truncated[i] = bool(infos[i].get("TimeLimit.truncated", False))
+            terminated = dones & ~truncated
+            batch = self._transitions.push(
+                states, head_actions, rewards, self.encoder.encode(next_obs), terminated, truncated
+            )
+            td = q_update(self.q_table, *batch, alpha=alpha, gamma=self.gamma)
+            if td.size:
+                td_errors.append(float(np.mean(np.abs(td))))
+                self._n_updates += len(td)
+            self._last_obs = new_obs
+            self._update_current_progress_remaining(self.num_timesteps, total_timesteps)
+            if not keep_going:
+                return
+            for done in dones:
+                if done:
+                    self._episode_num += 1
+                    if log_interval is not None and self._episode_num % log_interval == 0:
+                        self.logger.record("train/learning_rate", alpha)
+                        self.logger.record("train/abs_td_error", safe_mean(td_errors))
+                        self.logger.record("train/n_updates", self._n_updates)
+                        td_errors = []
+                        self._dump_rollout_logs()
+
+    # --- logging --------------------------------------------------------------------------------
+
+    def _dump_time_logs(self) -> None:
+        time_elapsed = max((time.time_ns() - self.start_time) / 1e9, sys.float_info.epsilon)
+        fps = int((self.num_timesteps - self._num_timesteps_at_start) / time_elapsed)
+        self.logger.record("time/fps", fps)
+        self.logger.record("time/time_elapsed", int(time_elapsed), exclude="tensorboard")
+        self.logger.record("time/total_timesteps", self.num_timesteps, exclude="tensorboard")
+        self.logger.dump(step=self.num_timesteps)
+
+    def _dump_rollout_logs(self) -> None:
+        """SB3's rollout keys, as DQN writes them."""
+        assert self.ep_info_buffer is not None
+        self.logger.record("time/episodes", self._episode_num, exclude="tensorboard")
+        if len(self.ep_info_buffer) > 0 and len(self.ep_info_buffer[0]) > 0:
+            self.logger.record("rollout/ep_rew_mean", safe_mean([ep["r"] for ep in self.ep_info_buffer]))
+            self.logger.record("rollout/ep_len_mean", safe_mean([ep["l"] for ep in self.ep_info_buffer]))
+        self.logger.record("rollout/exploration_rate", self.exploration_rate)
+        self._dump_time_logs()
+
+
+def _is_scaled(env: gym.Env) -> bool:
+    """Whether a ScaledControllerActions is somewhere in the wrapper stack."""
+    from humanoid_walk_env.wrappers import ScaledControllerActions
+
+    while isinstance(env, gym.Wrapper):
+        if isinstance(env, ScaledControllerActions):
+            return True
+        env = env.env
+    return False
