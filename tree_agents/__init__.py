@@ -1,6 +1,7 @@
 """Learning agents of the paper: the partition tree and its Q-learner (and, later, the per-joint nets)."""
 
+from tree_agents.nn_delayed_q import NNDelayedQ
 from tree_agents.partition_tree import PartitionTree, PartitionTreeRegressor
 from tree_agents.tree_q import PartitionTreeQ
 
-__all__ = ["PartitionTree", "PartitionTreeQ", "PartitionTreeRegressor"]
+__all__ = ["NNDelayedQ", "PartitionTree", "PartitionTreeQ", "PartitionTreeRegressor"]
