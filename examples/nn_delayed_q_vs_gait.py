@@ -1,0 +1,125 @@
+"""How NNDelayedQ's phase 2 compares with the hand-coded gait it learned from.
+
+For each seed: train NNDelayedQ (phase 1 imitation, then delayed Q-learning) with one setting, then run
+three policies for the same simulated time in fresh envs, respawning after falls:
+- the teacher (the hand-coded gait, every scale 1.0);
+- the imitation nets alone (every scale 1.0);
+- the nets with the learned scales (greedy Q).
+Prints one markdown row per (setting, policy) with forward velocity, distance per episode and falls.
+
+    .venv/bin/python examples/nn_delayed_q_vs_gait.py --env HumanoidWalkSlippery-v0 --budget 30000 \\
+        --seeds 0 1 --settings paper sincos coordinated lean all
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import humanoid_walk_env  # noqa: F401  (registers the ids)
+from humanoid_walk_env.metrics import run_policy
+from tree_agents.nn_delayed_q import NNDelayedQ, wrap_for_nn_delayed_q
+
+#: The paper's settings and the options past it, each measured against the first.
+SETTINGS: dict[str, dict[str, Any]] = {
+    "paper": {},
+    "sincos": {"phase_encoding": "sincos"},
+    "coordinated": {"coordinated": True},
+    "lean": {"lean_thresholds": (-0.1, 0.1)},
+    "all": {"phase_encoding": "sincos", "coordinated": True, "lean_thresholds": (-0.1, 0.1)},
+}
+
+
+class FixedAction:
+    """A policy that always takes one action: the unit scales (the controller unchanged)."""
+
+    def __init__(self, action: np.ndarray | int) -> None:
+        self.action = np.asarray(action)
+
+    def predict(
+        self, observation: np.ndarray, state: Any = None, episode_start: Any = None, deterministic: bool = True
+    ) -> tuple[np.ndarray, None]:
+        batch = np.atleast_2d(observation).shape[0]
+        return np.repeat(self.action[None], batch, axis=0), None
+
+
+def make_env(env_id: str, assist: bool, coordinated: bool) -> gym.Env:
+    return wrap_for_nn_delayed_q(gym.make(env_id, balance_assist=assist), coordinated=coordinated)
+
+
+def summary_row(metrics: Any) -> dict[str, float]:
+    s = metrics.summary()
+    return {
+        "velocity": float(s.forward_velocity),
+        "distance": float(s.mean_distance),
+        "episode_length": float(s.mean_episode_length),
+        "falls_per_min": float(s.falls_per_min),
+    }
+
+
+def measure(env_id: str, assist: bool, budget: int, seed: int, setting: str, eval_steps: int) -> dict[str, Any]:
+    kwargs = SETTINGS[setting]
+    coordinated = bool(kwargs.get("coordinated", False))
+    model = NNDelayedQ("NNDelayedQPolicy", make_env(env_id, assist, coordinated), seed=seed, **kwargs)
+    start = time.time()
+    model.learn(budget)
+    train_seconds = time.time() - start
+    unit = np.full(() if coordinated else (6,), model.unit_action, dtype=np.int64)
+    results: dict[str, Any] = {
+        "train_seconds": train_seconds,
+        "imitation_converged": model.imitation_converged,
+        "imitation_relative_mse": model.imitation_history[-1][2].tolist(),
+    }
+    env = make_env(env_id, assist, coordinated)
+    results["teacher"] = summary_row(run_policy(FixedAction(unit), env, eval_steps, seed=1000 + seed))
+    env.close()
+    for name, policy in (("nets", FixedAction(unit)), ("nets+Q", model)):
+        env = make_env(env_id, assist, coordinated)
+        env.controller = model.make_controller()
+        results[name] = summary_row(run_policy(policy, env, eval_steps, seed=1000 + seed))
+        env.close()
+    return results
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--env", default="HumanoidWalkSlippery-v0")
+    parser.add_argument("--assist", action="store_true", help="with the balance aid")
+    parser.add_argument("--budget", type=int, default=30_000, help="control steps of training (both phases)")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0])
+    parser.add_argument("--settings", nargs="+", default=["paper"], choices=sorted(SETTINGS))
+    parser.add_argument("--eval-steps", type=int, default=3000, help="control steps per evaluated policy")
+    parser.add_argument("--json", default=None, help="also write the raw results here")
+    args = parser.parse_args()
+
+    rows: dict[str, Any] = {}
+    for setting in args.settings:
+        for seed in args.seeds:
+            rows[f"{setting}/{seed}"] = measure(args.env, args.assist, args.budget, seed, setting, args.eval_steps)
+            print(f"# {setting} seed {seed}: {json.dumps(rows[f'{setting}/{seed}'])}", flush=True)
+    print(
+        f"\n{args.env}, balance aid {'on' if args.assist else 'off'}, budget {args.budget} control steps, "
+        f"seeds {args.seeds}, {args.eval_steps} evaluation steps per policy (mean over seeds)\n"
+    )
+    print("| setting | policy | velocity m/s | distance m/episode | episode length | falls/min |")
+    print("|---|---|---|---|---|---|")
+    for setting in args.settings:
+        for policy in ("teacher", "nets", "nets+Q"):
+            values = [rows[f"{setting}/{seed}"][policy] for seed in args.seeds]
+            mean = {k: np.nanmean([v[k] for v in values]) for k in values[0]}
+            print(
+                f"| {setting} | {policy} | {mean['velocity']:.3f} | {mean['distance']:.2f} | "
+                f"{mean['episode_length']:.0f} | {mean['falls_per_min']:.1f} |"
+            )
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(rows, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
