@@ -116,6 +116,42 @@ def bench_training(decisions: int) -> None:
         share = "" if name == "env alone" else f"{(per - env_time) / env_time:>15.0%}"
         print(f"{name:<16} {1 / per:>12.1f} {per * 1e3:>12.2f} {share:>16}")
     print(f"PartitionTreeQ / DQN speed ratio: {dqn_time / tree_time:.2f}x  (tree: {tree_q.table.n_leaves} leaves)")
+    bench_agent_cost(make, decisions)
+
+
+def bench_agent_cost(make: Callable[[], object], decisions: int, passes: int = 4) -> None:
+    """The agent's own cost per decision once its tree has grown, apart from the env's: replay
+    recorded transitions through the acting and learning path, several passes so the tree grows."""
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from tree_agents import PartitionTreeQ
+    from tree_agents.tree_q.hyperparams import tree_q_hyperparams
+
+    venv = DummyVecEnv([make])  # type: ignore[list-item]
+    venv.seed(0)
+    obs = venv.reset()
+    rng = np.random.default_rng(0)
+    recorded = []
+    t = time.perf_counter()
+    for _ in range(decisions):
+        actions = rng.integers(venv.action_space.n, size=1)  # type: ignore[attr-defined]
+        new_obs, rewards, dones, infos = venv.step(actions)
+        recorded.append((obs, actions, rewards, new_obs, dones, infos))
+        obs = new_obs
+    env_time = (time.perf_counter() - t) / decisions
+    model = PartitionTreeQ("TreeQPolicy", venv, seed=0, **tree_q_hyperparams("HumanoidWalk-v0"))
+    assert model.table is not None
+    print(f"\n   the agent's own cost (replaying {decisions} recorded decisions; env: {env_time * 1e3:.2f} ms each)")
+    print(f"   {'pass':>4} {'leaves':>7} {'depth':>6} {'us/decision':>12} {'vs env step':>12}")
+    for k in range(passes):
+        t = time.perf_counter()
+        for o, a, r, n, d, i in recorded:
+            flat = o.reshape(len(o), -1)
+            model._explore(flat)
+            model._learn_from_step(flat, a, r, n.reshape(len(n), -1), d, i)
+        per = (time.perf_counter() - t) / decisions
+        tree = model.table.tree
+        print(f"   {k + 1:>4} {tree.n_leaves:>7} {tree.depth:>6} {per * 1e6:>12.0f} {per / env_time:>12.1%}")
 
 
 def main(argv: list[str] | None = None) -> None:
