@@ -30,12 +30,14 @@ class BalanceGains:
     :param kd_torso: stance-hip gain on the torso's pitch rate, rad/(rad/s)
     """
 
+    # Measured (1,000 steps, seeds 0-1): with the aid these cost 0.5 m of the open loop's 22 m; without it
+    # neither these nor a grid of others kept the body up past about 50 steps (README, baselines).
     c_d: float = 0.5
     c_v: float = 0.2
-    c_d_lateral: float = 0.5
-    c_v_lateral: float = 0.2
-    k_torso: float = 1.0
-    kd_torso: float = 0.1
+    c_d_lateral: float = 0.3
+    c_v_lateral: float = 0.1
+    k_torso: float = 0.5
+    kd_torso: float = 0.0
 
 
 _FEEDBACK_OBS = ("head_forward", "head_lateral", "torso_vx", "torso_vy", "torso_pitch", "torso_wy")

@@ -227,6 +227,7 @@ class WalkingMetrics:
         return new_intervals, new_episodes
 
     def _add_progress(self, dx: float, walked: bool) -> None:
+        dx = float(dx)  # plain floats in the records, not numpy scalars
         self._iv_progress += dx
         self._total["progress"] += dx
         if walked:
@@ -237,7 +238,7 @@ class WalkingMetrics:
         self, i: int, x: float, info: Mapping[str, Any], reset_infos: Sequence[Mapping[str, Any]] | None
     ) -> EpisodeRecord:
         fell = not bool(info.get("TimeLimit.truncated", False))
-        distance = x - float(self._episode_start_x[i])
+        distance = float(x - self._episode_start_x[i])
         energy = float(self._episode_energy[i])
         record = EpisodeRecord(
             control_steps=self.control_steps,
