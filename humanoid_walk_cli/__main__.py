@@ -11,8 +11,10 @@ import sys
 from collections.abc import Sequence
 
 from humanoid_walk_cli.algos import ALGOS
+from humanoid_walk_cli.compare_queue import add_queue_arguments
 from humanoid_walk_cli.envs import ENV_IDS, VEC_ENVS
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
+from humanoid_walk_cli.tune_cmd import add_tune_parser, run_tune
 
 
 def _add_env_kwargs(parser: argparse.ArgumentParser) -> None:
@@ -32,7 +34,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="humanoid-walk",
         description="Train, watch and compare the humanoid walkers of the paper and their baselines.",
     )
-    sub = parser.add_subparsers(dest="command", required=True, metavar="{train,enjoy,compare}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="{train,enjoy,compare,tune}")
 
     train = sub.add_parser("train", help="train one agent; logs/<algo>/<env>_<id>/ as rl-zoo3 lays it out")
     train.add_argument("--algo", required=True, help=f"one of: {', '.join(ALGOS)}")
@@ -95,6 +97,8 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="preset: 2 seeds x 3000 control steps, 2 s intervals (a few minutes on 2 cores)",
     )
+    add_queue_arguments(comp)  # --storage/--study-name: the runs shared through an Optuna study
+    add_tune_parser(sub)
     return parser
 
 
@@ -184,6 +188,10 @@ def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
     )
     if config.control_steps < 1:
         raise UsageError(f"-n/--n-timesteps: must be >= 1 control step, got {config.control_steps}")
+    if args.storage is not None:
+        from humanoid_walk_cli.compare_queue import compare_on_study
+
+        return compare_on_study(config, args.storage, args.study_name, args.heartbeat)
     code = compare(config)
     if code == 0:
         print(
@@ -208,6 +216,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _train(args)
         if args.command == "enjoy":
             return _enjoy(args)
+        if args.command == "tune":
+            return run_tune(args)
         return _compare(args, argv)
     except UsageError as error:
         subparser.error(str(error))  # prints usage and the one-line message, exits with code 2

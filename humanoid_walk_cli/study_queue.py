@@ -10,12 +10,13 @@ queues one trial per run, its description in the trial's user attributes."""
 
 from __future__ import annotations
 
+import json
 import sys
 import threading
 import time
-import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import optuna
 from optuna.exceptions import DuplicatedStudyError, UpdateFinishedTrialError
@@ -26,13 +27,11 @@ from humanoid_walk_cli.study_storage import Liveness, has_heartbeat
 
 #: Study user attribute: how many trials the study's creator queued (set once they all are).
 QUEUE_SIZE_KEY = "queue_size"
-#: Study user attribute: what the study is for (``tune:<algo>:<env>`` or ``compare``), checked on join.
+#: Study user attribute: the settings the study was made with, checked when a worker joins.
 PURPOSE_KEY = "purpose"
 #: Trial system attribute: the last sign of life (epoch seconds) on storages without a heartbeat.
 LEASE_KEY = "humanoid_walk:lease"
 UNFINISHED = (TrialState.WAITING, TrialState.RUNNING)
-# fail_stale_trials and the retry callback are marked experimental; they are the documented way here.
-warnings.filterwarnings("ignore", category=optuna.exceptions.ExperimentalWarning)
 
 Objective = Callable[[optuna.Trial], float]
 
@@ -63,7 +62,7 @@ class StudyHandle:
 
 def create_or_join(
     handle: StudyHandle,
-    purpose: str,
+    purpose: dict[str, Any],
     queue: Callable[[optuna.Study], int],
     wait_seconds: float = 120.0,
 ) -> optuna.Study:
@@ -73,7 +72,8 @@ def create_or_join(
     publishes the queue's size, which the others wait for before they start pulling.
 
     :param handle: the study
-    :param purpose: what the study is for; joining a study made for something else is refused
+    :param purpose: what the study is for (JSON values: the settings every trial shares); joining a
+        study made with other settings is refused, since its trials would not be comparable
     :param queue: fills the new study with WAITING trials and returns how many it queued
     :param wait_seconds: how long a joining worker waits for the creator to publish the queue
     :raises UsageError: the study exists for another purpose, or its queue never appeared
@@ -104,10 +104,15 @@ def create_or_join(
             )
         time.sleep(0.5)
         study = handle.load()
-    if study.user_attrs.get(PURPOSE_KEY) != purpose:
+    made_for = study.user_attrs.get(PURPOSE_KEY) or {}
+    # Through JSON, as the storage keeps it (tuples come back as lists).
+    wanted = json.loads(json.dumps(purpose))
+    differing = sorted(k for k in set(made_for) | set(wanted) if made_for.get(k) != wanted.get(k))
+    if differing:
+        described = "; ".join(f"{k}: {made_for.get(k)!r} there, {wanted.get(k)!r} here" for k in differing)
         raise UsageError(
-            f"--study-name: study {handle.study_name!r} was made for {study.user_attrs.get(PURPOSE_KEY)!r}, "
-            f"not {purpose!r}; pick another name"
+            f"--study-name: study {handle.study_name!r} was made with other settings ({described}); "
+            "use the same settings or another study name"
         )
     return study
 
@@ -225,7 +230,7 @@ def run_trial(handle: StudyHandle, study: optuna.Study, trial: optuna.Trial, obj
     """Run the objective on a claimed trial under a heartbeat and tell the study how it ended.
 
     An exception fails the trial (its message in the user attribute ``error``) and the worker goes
-    on with the next one; Ctrl-C fails it and stops the worker.
+    on with the next one; Ctrl-C fails it, queues it again and stops the worker.
 
     :param handle: the study
     :param study: the view the trial was claimed from
@@ -238,7 +243,9 @@ def run_trial(handle: StudyHandle, study: optuna.Study, trial: optuna.Trial, obj
         except optuna.TrialPruned:
             return study.tell(trial, state=TrialState.PRUNED).state
         except KeyboardInterrupt:
-            study.tell(trial, state=TrialState.FAIL)
+            # Stopped by the user, not by the trial: queue it again for the next worker, as a stale one is.
+            frozen = study.tell(trial, state=TrialState.FAIL)
+            handle.liveness.retry_callback()(study, frozen)
             raise
         except Exception as error:  # one bad trial must not stop the sweep
             trial.set_user_attr("error", f"{type(error).__name__}: {error}")

@@ -6,17 +6,24 @@ no heartbeat (see ``study_queue``)."""
 from __future__ import annotations
 
 import pathlib
+import random
+import time
+import warnings
 from dataclasses import dataclass
-
-import optuna
-from optuna.storages import JournalStorage, RDBStorage, RetryHeartbeatStaleTrialCallback
-from optuna.storages.journal import JournalFileBackend
+from typing import TYPE_CHECKING
 
 from humanoid_walk_cli.parsing import UsageError
+
+if TYPE_CHECKING:  # optuna is imported where it is used: the command line starts without it
+    import optuna
+    from optuna.storages import RetryHeartbeatStaleTrialCallback
 
 JOURNAL_PREFIX = "journal:"
 JOURNAL_SUFFIXES = (".log", ".journal", ".jsonl")
 SQLITE_SUFFIXES = (".db", ".sqlite", ".sqlite3")
+# Optuna marks its heartbeat and retry callback experimental; they are its documented way to recover
+# from dead workers, and the warning would be printed by every worker for every storage it opens.
+warnings.filterwarnings("ignore", message=".*(heartbeat|RetryHeartbeatStaleTrialCallback|fail_stale_trials).*")
 STORAGE_FORMS = (
     "sqlite:///FILE.db or FILE.db (one machine), journal:FILE or FILE.log (Optuna's journal file, one machine), "
     "or an SQLAlchemy URL such as postgresql://USER:PASSWORD@HOST:PORT/DB (many machines)"
@@ -46,6 +53,8 @@ class Liveness:
 
     def retry_callback(self) -> RetryHeartbeatStaleTrialCallback:
         """Optuna's callback that queues a stale trial again (a WAITING copy with its parameters)."""
+        from optuna.storages import RetryHeartbeatStaleTrialCallback
+
         return RetryHeartbeatStaleTrialCallback(max_retry=self.max_retry)
 
 
@@ -79,6 +88,9 @@ def open_storage(url: str, liveness: Liveness) -> optuna.storages.BaseStorage:
     :param liveness: heartbeat and retry settings (applied by Optuna on the SQL storages)
     :raises UsageError: a malformed URL, a missing database driver, a server that does not answer
     """
+    from optuna.storages import JournalStorage
+    from optuna.storages.journal import JournalFileBackend
+
     kind = storage_kind(url)
     if kind == "journal":
         path = pathlib.Path(url.removeprefix(JOURNAL_PREFIX))
@@ -97,13 +109,7 @@ def open_storage(url: str, liveness: Liveness) -> optuna.storages.BaseStorage:
         # A server that went away between two trials: test the pooled connection before use.
         engine_kwargs = {"pool_pre_ping": True}
     try:
-        return RDBStorage(
-            sql_url,
-            engine_kwargs=engine_kwargs,
-            heartbeat_interval=liveness.heartbeat_seconds,
-            grace_period=liveness.grace_seconds,
-            heartbeat_stale_trial_callback=liveness.retry_callback(),
-        )
+        return _rdb_storage(sql_url, engine_kwargs, liveness)
     except ImportError as error:
         raise UsageError(
             f"--storage: no database driver for {_redacted(sql_url)} ({error}); for PostgreSQL install "
@@ -112,6 +118,33 @@ def open_storage(url: str, liveness: Liveness) -> optuna.storages.BaseStorage:
     except Exception as error:  # SQLAlchemy's ArgumentError, OperationalError, ...: one line for the user
         message = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
         raise UsageError(f"--storage: cannot open {_redacted(sql_url)}: {message}") from error
+
+
+def _rdb_storage(url: str, engine_kwargs: dict, liveness: Liveness, attempts: int = 4) -> optuna.storages.RDBStorage:
+    """Optuna's SQL storage; a first connection creates its tables.
+
+    Workers started together on a new database race to create the tables and all but one fail
+    (PostgreSQL: a unique violation in its catalog; SQLite: "table already exists"). The tables are
+    there by then, so the losers simply open the storage again.
+    """
+    from optuna.storages import RDBStorage
+    from sqlalchemy.exc import IntegrityError, OperationalError, ProgrammingError
+
+    for attempt in range(attempts):
+        try:
+            return RDBStorage(
+                url,
+                engine_kwargs=engine_kwargs,
+                heartbeat_interval=liveness.heartbeat_seconds,
+                grace_period=liveness.grace_seconds,
+                heartbeat_stale_trial_callback=liveness.retry_callback(),
+            )
+        except (IntegrityError, ProgrammingError, OperationalError) as error:
+            lost_the_race = not isinstance(error, OperationalError) or "already exists" in str(error)
+            if not lost_the_race or attempt == attempts - 1:
+                raise
+            time.sleep(0.5 + random.random())
+    raise AssertionError("unreachable")
 
 
 def _redacted(url: str) -> str:
@@ -129,4 +162,6 @@ def has_heartbeat(storage: optuna.storages.BaseStorage) -> bool:
 
     :param storage: a storage from :func:`open_storage`
     """
+    from optuna.storages import RDBStorage
+
     return isinstance(storage, RDBStorage) and storage.get_heartbeat_interval() is not None

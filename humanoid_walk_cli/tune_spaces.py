@@ -8,13 +8,14 @@ one decision every 5 control steps) and from rl-baselines3-zoo's samplers for DQ
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
-
-import optuna
+from typing import TYPE_CHECKING, Any
 
 from humanoid_walk_cli.parsing import UsageError
 
-Sampler = Callable[[optuna.Trial], dict[str, Any]]
+if TYPE_CHECKING:  # only the trial's interface is used: the command line starts without optuna
+    import optuna
+
+Sampler = Callable[["optuna.Trial"], dict[str, Any]]
 
 # Categorical choices must be plain scalars in Optuna's storage: the scale sets and network shapes
 # are stored under a short name and turned into lists here.
