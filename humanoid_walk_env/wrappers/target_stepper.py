@@ -78,6 +78,7 @@ class TargetStepper(gym.Wrapper):
         self.joint_upper = np.asarray(base.joint_upper, dtype=np.float64)
         self._base = base
         self.targets = np.clip(np.zeros(len(self.joint_names)), self.joint_lower, self.joint_upper)
+        self._last_obs: np.ndarray | None = None
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         obs, info = self.env.reset(seed=seed, options=options)
@@ -88,6 +89,8 @@ class TargetStepper(gym.Wrapper):
         return self._observation(obs), info
 
     def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
+        if self._last_obs is None:
+            raise gym.error.ResetNeeded("call reset() before step()")
         if not self.action_space.contains(np.asarray(action, dtype=self.action_space.dtype)):
             raise ValueError(f"action {action!r} is not in the action space {self.action_space}")
         total_reward = 0.0
