@@ -123,11 +123,23 @@ def _train(args: argparse.Namespace) -> int:
             verbose=args.verbose,
         )
     )
+    import torch  # after the input checks: it takes seconds to import
     from tqdm import tqdm
 
-    print(f"train: {run.spec.name} on {run.config.env_id} -> {run.run_dir}")
-    with tqdm(total=planned_control_steps(run), unit="step", desc=run.spec.name, dynamic_ncols=True) as bar:
-        summary = execute(run, report=bar.update)
+    # The nets are tiny: a second thread only contends with the simulator for the shared cores.
+    torch.set_num_threads(1)
+
+    def started() -> None:
+        # Flushed at once: a wrapper script (or the tests) waits for this line to know training runs.
+        tqdm.write(f"train: training {run.spec.name} on {run.config.env_id} -> {run.run_dir}")
+        sys.stdout.flush()
+
+    try:
+        with tqdm(total=planned_control_steps(run), unit="step", desc=run.spec.name, dynamic_ncols=True) as bar:
+            summary = execute(run, report=bar.update, on_start=started)
+    except KeyboardInterrupt:
+        print(f"train: interrupted before training started; nothing saved in {run.run_dir}")
+        return 130
     if summary.interrupted:
         where = summary.model_path or "(a fixed policy has no model)"
         print(f"train: interrupted after {summary.control_steps} control steps; last checkpoint: {where}")

@@ -8,12 +8,13 @@ import importlib
 import pathlib
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Protocol
-
-from stable_baselines3.common.vec_env import VecEnv
+from typing import TYPE_CHECKING, Any, Protocol
 
 from humanoid_walk_cli.hyperparams import RunSettings
 from humanoid_walk_cli.parsing import UsageError
+
+if TYPE_CHECKING:  # SB3 (and torch) take seconds to import: the CLI checks its input first
+    from stable_baselines3.common.vec_env import VecEnv
 
 
 class Agent(Protocol):
@@ -27,7 +28,7 @@ class Agent(Protocol):
 
 
 #: Builds an agent for a VecEnv: (venv, settings, seed, tensorboard folder or None) -> agent.
-Builder = Callable[[VecEnv, RunSettings, "int | None", "str | None"], Agent]
+Builder = Callable[["VecEnv", RunSettings, "int | None", "str | None"], Agent]
 
 POSTURES = {"humanoid_walk_env.wrappers.PostureActions": {"decision_interval": 5}}
 NN_WRAPPER = "tree_agents.nn_delayed_q.make_env.wrap_for_nn_delayed_q"
@@ -102,6 +103,27 @@ def _sb3_builder(class_path: str, default_policy: str, extra: dict[str, Any] | N
     return build
 
 
+def _baselines_sb3(algo: str) -> Builder:
+    """A builder through ``baselines.sb3.build_model``, the one place DQN and PPO are made."""
+
+    def build(venv: VecEnv, settings: RunSettings, seed: int | None, tb: str | None) -> Agent:
+        from baselines import sb3
+
+        # The settings already hold the YAML entry merged with --hyperparams; passing the algorithm's
+        # keys again as overrides keeps the command line's values.
+        overrides = dict(settings.algo_kwargs)
+        if settings.policy is not None:
+            overrides["policy"] = settings.policy
+        try:
+            return sb3.build_model(
+                algo, settings.env_id or "HumanoidWalk-v0", env=venv, overrides=overrides, seed=seed, tensorboard_log=tb
+            )
+        except ValueError as error:
+            raise UsageError(f"--hyperparams: {error}") from error
+
+    return build
+
+
 ALGOS: dict[str, AlgoSpec] = {
     spec.name: spec
     for spec in (
@@ -122,7 +144,7 @@ ALGOS: dict[str, AlgoSpec] = {
             ("baselines", "dqn.yml"),
             [POSTURES],
             True,
-            _sb3_builder("stable_baselines3.DQN", "MlpPolicy"),
+            _baselines_sb3("dqn"),
             "stable_baselines3.DQN",
         ),
         AlgoSpec(
@@ -131,8 +153,18 @@ ALGOS: dict[str, AlgoSpec] = {
             ("baselines", "ppo.yml"),
             None,
             True,
-            _sb3_builder("stable_baselines3.PPO", "MlpPolicy"),
+            _baselines_sb3("ppo"),
             "stable_baselines3.PPO",
+        ),
+        AlgoSpec(
+            "nn-delayed-q",
+            "NN + delayed Q (NNDelayedQ)",
+            ("tree_agents", "nn_delayed_q.yml"),
+            [NN_WRAPPER],
+            True,
+            # The CLI adds the walking-metrics callback to every learner itself: not a second one.
+            _sb3_builder("tree_agents.NNDelayedQ", "NNDelayedQPolicy", {"walking_metrics": False}),
+            "tree_agents.NNDelayedQ",
         ),
     )
 }

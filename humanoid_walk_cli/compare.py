@@ -20,7 +20,6 @@ from tqdm import tqdm
 from humanoid_walk_cli.algos import ALGOS, get_algo
 from humanoid_walk_cli.envs import ENV_IDS, check_env_id, make_env
 from humanoid_walk_cli.parsing import UsageError
-from humanoid_walk_cli.plots import plot_forward_velocity
 from humanoid_walk_cli.records import INTERVALS_FILE, RunSummary, read_intervals
 from humanoid_walk_cli.results import rows, write_csv, write_markdown
 from humanoid_walk_cli.train import PreparedRun, TrainConfig, execute, planned_control_steps, prepare
@@ -238,6 +237,8 @@ def write_outputs(config: CompareConfig, summaries: Sequence[RunSummary]) -> lis
     :param summaries: the runs' summaries
     :return: the written files
     """
+    from humanoid_walk_cli.plots import plot_forward_velocity  # matplotlib: only when there is a figure to draw
+
     out = pathlib.Path(config.out)
     labels = {name: spec.label for name, spec in ALGOS.items()}
     order = {algo: k for k, algo in enumerate(config.algos)}

@@ -7,18 +7,19 @@ import pathlib
 import shutil
 import tempfile
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
 import yaml
-from gymnasium.wrappers import RecordVideo
 
 from humanoid_walk_cli.algos import AlgoSpec, get_algo
 from humanoid_walk_cli.envs import check_env_id, make_env
 from humanoid_walk_cli.hyperparams import RunSettings
 from humanoid_walk_cli.parsing import UsageError
-from humanoid_walk_env.metrics import EpisodeRecord, WalkingMetrics
+
+if TYPE_CHECKING:
+    from humanoid_walk_env.metrics import EpisodeRecord
 
 
 @dataclass(frozen=True)
@@ -83,7 +84,7 @@ def load_agent(spec: AlgoSpec, run_dir: pathlib.Path, env_id: str, config: dict[
     """
     if not spec.learner:
         fixed = {k: v for k, v in config.items() if k not in _RUN_KEYS}
-        return spec.build(env, RunSettings(algo_kwargs=fixed), None, None)  # type: ignore[arg-type]
+        return spec.build(env, RunSettings(algo_kwargs=fixed, env_id=env_id), None, None)  # type: ignore[arg-type]
     model = run_dir / f"{env_id}.zip"
     if not model.exists():
         raise UsageError(f"-f/--folder: no saved model {model}")
@@ -127,6 +128,8 @@ def watch(
     video_dir = str(pathlib.Path(tempfile.mkdtemp(prefix="humanoid-walk-")) / "video") if video else None
 
     def recorder(env: gym.Env) -> gym.Env:
+        from gymnasium.wrappers import RecordVideo
+
         assert video_dir is not None
         return RecordVideo(env, video_dir, episode_trigger=lambda k: k == 0, name_prefix="episode")
 
@@ -148,6 +151,8 @@ def watch(
 
 
 def _episode(agent: Any, env: gym.Env, deterministic: bool, seed: int | None) -> EpisodeResult:
+    from humanoid_walk_env.metrics import WalkingMetrics  # SB3 underneath: imported once input is checked
+
     base = env.unwrapped
     metrics = WalkingMetrics(base.dt, base.total_mass)
     obs, info = env.reset(seed=seed)

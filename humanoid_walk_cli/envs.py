@@ -8,14 +8,15 @@ import importlib
 import inspect
 import os
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
-from stable_baselines3.common.monitor import Monitor
-from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv
 
 import humanoid_walk_env
 from humanoid_walk_cli.parsing import UsageError
+
+if TYPE_CHECKING:
+    from stable_baselines3.common.vec_env import VecEnv
 
 ENV_IDS: tuple[str, ...] = tuple(humanoid_walk_env.ENV_IDS)
 VEC_ENVS = ("dummy", "subproc")
@@ -101,6 +102,9 @@ def make_env(
     :param inner_wrapper: applied right after ``gymnasium.make``, under the action wrappers (a video
         recorder goes there, so that it records every control step, not every agent decision)
     """
+    # SB3 (and torch) take seconds to import: only here, once the input has been checked.
+    from stable_baselines3.common.monitor import Monitor
+
     kwargs = dict(env_kwargs)
     if render_mode is not None:
         kwargs["render_mode"] = render_mode
@@ -132,6 +136,8 @@ def make_vec_env(
     :param monitor_dir: folder of the Monitor CSVs, or None for none
     :param vec_env: ``"dummy"`` (one process) or ``"subproc"`` (one process per env)
     """
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
     if vec_env not in VEC_ENVS:
         raise UsageError(f"--vec-env: unknown {vec_env!r}; allowed: {', '.join(VEC_ENVS)}")
     factories = [

@@ -23,6 +23,7 @@ class RunSettings:
     :param env_kwargs: keyword arguments of the env
     :param n_envs: number of parallel envs, or None
     :param algo_kwargs: every other key: keyword arguments of the algorithm
+    :param env_id: the env id the entry is for (some builders read their own YAML defaults by it)
     """
 
     n_timesteps: float | None = None
@@ -31,6 +32,7 @@ class RunSettings:
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     n_envs: int | None = None
     algo_kwargs: dict[str, Any] = field(default_factory=dict)
+    env_id: str | None = None
 
 
 def read_entry(path: pathlib.Path | None, env_id: str) -> dict[str, Any]:

@@ -9,9 +9,10 @@ import json
 import math
 import pathlib
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from humanoid_walk_env.metrics import IntervalRecord, WalkingSummary
+if TYPE_CHECKING:
+    from humanoid_walk_env.metrics import IntervalRecord, WalkingSummary
 
 INTERVALS_FILE = "intervals.csv"
 SUMMARY_FILE = "summary.json"

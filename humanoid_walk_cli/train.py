@@ -10,18 +10,14 @@ import pathlib
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
-from stable_baselines3.common.callbacks import CheckpointCallback
-from stable_baselines3.common.utils import get_latest_run_id
-from stable_baselines3.common.vec_env import VecEnv
 
 from humanoid_walk_cli.algos import AlgoSpec, get_algo
 from humanoid_walk_cli.envs import check_env_id, decision_interval, make_vec_env, normalise_env_kwargs
 from humanoid_walk_cli.hyperparams import RunSettings, read_entry, settings
 from humanoid_walk_cli.parsing import UsageError
-from humanoid_walk_cli.progress import ProgressVecEnv, StopRequested
 from humanoid_walk_cli.records import (
     INTERVALS_FILE,
     SUMMARY_FILE,
@@ -30,8 +26,14 @@ from humanoid_walk_cli.records import (
     write_intervals,
     write_summary,
 )
-from humanoid_walk_env.metrics import WalkingMetrics, WalkingMetricsCallback, run_policy
 
+if TYPE_CHECKING:
+    from stable_baselines3.common.vec_env import VecEnv
+
+    from humanoid_walk_env.metrics import WalkingMetrics
+
+# SB3, torch and tensorboard take seconds to import: they are imported inside the functions that
+# build envs and agents, so that bad input is refused at once.
 #: Agent steps when neither ``-n`` nor the agent's YAML gives a budget (one aided episode is 1,000).
 DEFAULT_TIMESTEPS = 10_000
 #: The aid the paper's tree agent relied on ("constrained to not fall down") and findings.md needed.
@@ -114,6 +116,7 @@ def prepare(config: TrainConfig) -> PreparedRun:
     if not config.interval_seconds > 0:
         raise UsageError(f"--interval: must be > 0 seconds, got {config.interval_seconds}")
     run_settings = settings(read_entry(spec.hyperparams_path(), config.env_id), config.hyperparams)
+    run_settings.env_id = config.env_id
     if run_settings.env_wrapper is None:
         run_settings.env_wrapper = spec.default_wrapper
     env_kwargs = normalise_env_kwargs({**DEFAULT_ENV_KWARGS, **run_settings.env_kwargs, **config.env_kwargs})
@@ -123,6 +126,8 @@ def prepare(config: TrainConfig) -> PreparedRun:
         run_settings.n_envs = 1
     if run_settings.n_envs < 1:
         raise UsageError(f"--n-envs: must be >= 1, got {run_settings.n_envs}")
+    from stable_baselines3.common.utils import get_latest_run_id
+
     algo_dir = pathlib.Path(config.log_folder) / spec.name
     run_id = config.run_id if config.run_id is not None else get_latest_run_id(str(algo_dir), config.env_id) + 1
     return PreparedRun(config, spec, run_settings, env_kwargs, algo_dir / f"{config.env_id}_{run_id}")
@@ -202,6 +207,8 @@ def build_venv(run: PreparedRun, n_envs: int, seed: int | None, monitor: bool) -
 
 
 def _tb_run_dir(tb_root: str, name: str) -> str:
+    from stable_baselines3.common.utils import get_latest_run_id
+
     # The same numbering SB3 gives its own runs (<name>_1, <name>_2, ...), so every agent lines up.
     return str(pathlib.Path(tb_root) / f"{name}_{get_latest_run_id(tb_root, name) + 1}")
 
@@ -210,6 +217,7 @@ def execute(
     run: PreparedRun,
     report: Callable[[int], Any] | None = None,
     should_stop: Callable[[], bool] | None = None,
+    on_start: Callable[[], Any] | None = None,
 ) -> RunSummary:
     """Train (or, for a fixed policy, run), save, evaluate and write the records.
 
@@ -219,8 +227,14 @@ def execute(
     :param run: the prepared run
     :param report: called with new control steps (progress), or None
     :param should_stop: polled every step, or None
+    :param on_start: called once the agent is built, just before training starts
     :return: the run's summary (also in ``summary.json``)
     """
+    from stable_baselines3.common.callbacks import CheckpointCallback
+
+    from humanoid_walk_cli.progress import ProgressVecEnv, StopRequested
+    from humanoid_walk_env.metrics import WalkingMetricsCallback, run_policy
+
     config, spec = run.config, run.spec
     run.run_dir.mkdir(parents=True, exist_ok=True)
     _write_config(run)
@@ -234,6 +248,8 @@ def execute(
     model_path: str | None = None
     metrics: WalkingMetrics | None = None
     interrupted = False
+    if on_start is not None:
+        on_start()
     start = time.perf_counter()
     try:
         if spec.learner:
@@ -295,6 +311,9 @@ def evaluate(
     :param report: progress, or None
     :param should_stop: polled every step, or None
     """
+    from humanoid_walk_cli.progress import ProgressVecEnv, StopRequested
+    from humanoid_walk_env.metrics import run_policy
+
     seed = None if run.config.seed is None else run.config.seed + 10_000
     venv = ProgressVecEnv(build_venv(run, 1, seed, monitor=False), report, should_stop)
     try:

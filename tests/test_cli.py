@@ -1,0 +1,136 @@
+"""The ``humanoid-walk`` console script, run in subprocesses as a user runs it: a tiny ``compare`` with
+every agent, ``train`` then ``enjoy`` (with a video), Ctrl-C keeping the model, and bad input."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+
+import pytest
+
+from humanoid_walk_cli.algos import ALGOS
+from humanoid_walk_cli.parsing import UsageError, parse_key_values
+from humanoid_walk_cli.stats import mean_ci
+
+CLI = str(pathlib.Path(sys.executable).parent / "humanoid-walk")
+ENVS = ("HumanoidWalk-v0", "HumanoidWalkSlippery-v0")
+
+
+def run_cli(*args: str, cwd: pathlib.Path) -> subprocess.CompletedProcess[str]:
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    return subprocess.run([CLI, *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=600)
+
+
+# --------------------------------------------------------------------------- compare
+def test_tiny_compare_writes_every_file_with_every_agent(tmp_path: pathlib.Path) -> None:
+    out = tmp_path / "cmp"
+    # Tiny budgets: the point is that every agent runs through every stage, not that it learns.
+    result = run_cli(
+        "compare", "--algos", "all", "--seeds", "1", "-n", "240", "--interval", "1",
+        "--eval-steps", "120", "-j", "2", "-o", str(out), cwd=tmp_path,
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr[-3000:]
+    for name in ("forward_velocity.png", "results.md", "results.csv"):
+        assert (out / name).stat().st_size > 0, name
+    with (out / "results.csv").open() as stream:
+        rows = list(csv.DictReader(stream))
+    assert {(r["env_id"], r["algo"]) for r in rows} == {(e, a) for e in ENVS for a in ALGOS}
+    markdown = (out / "results.md").read_text()
+    for spec in ALGOS.values():
+        assert f"| {spec.label} |" in markdown
+    for env_id in ENVS:
+        tb_runs = {p.name for p in (out / "tb" / env_id).iterdir()}
+        for algo, spec in ALGOS.items():
+            run_dir = out / "logs" / algo / f"{env_id}_1"
+            summary = json.loads((run_dir / "summary.json").read_text())
+            assert summary["control_steps"] >= 240 and not summary["interrupted"]
+            assert (run_dir / "0.monitor.csv").exists()
+            assert (run_dir / env_id / "config.yml").exists()
+            assert (run_dir / "intervals.csv").read_text().count("\n") > 1  # at least one interval
+            assert (run_dir / f"{env_id}.zip").exists() == spec.learner
+            assert any(name.startswith(f"{algo}_s0_") for name in tb_runs), (algo, tb_runs)
+
+
+# --------------------------------------------------------------------------- train, enjoy
+def test_train_then_enjoy_a_saved_model_with_video(tmp_path: pathlib.Path) -> None:
+    trained = run_cli("train", "--algo", "tree-q", "-n", "120", "-f", "logs", "--eval-steps", "0", cwd=tmp_path)
+    assert trained.returncode == 0, trained.stderr[-3000:]
+    model = tmp_path / "logs" / "tree-q" / "HumanoidWalk-v0_1" / "HumanoidWalk-v0.zip"
+    assert model.exists()
+    assert str(model.relative_to(tmp_path)) in trained.stdout
+    video = tmp_path / "walk.mp4"
+    enjoyed = run_cli("enjoy", "--algo", "tree-q", "-f", "logs", "--episodes", "2", "--video", str(video), cwd=tmp_path)
+    assert enjoyed.returncode == 0, enjoyed.stderr[-3000:]
+    lines = [line for line in enjoyed.stdout.splitlines() if line.startswith("episode ")]
+    assert len(lines) == 2 and all("distance" in line and "m/s" in line for line in lines)
+    assert video.stat().st_size > 1000
+
+
+def test_ctrl_c_keeps_the_model_and_says_where(tmp_path: pathlib.Path) -> None:
+    process = subprocess.Popen(
+        [CLI, "train", "--algo", "tree-q", "-n", "1000000", "-f", "logs"],
+        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    assert process.stdout is not None
+    # This line comes once the agent is built and training starts (PyBullet prints lines of its own).
+    line = ""
+    while not line.startswith("train: training tree-q"):
+        line = process.stdout.readline()
+        assert line, "the train command ended before training started"
+    process.send_signal(signal.SIGINT)
+    stdout, stderr = process.communicate(timeout=300)
+    model = tmp_path / "logs" / "tree-q" / "HumanoidWalk-v0_1" / "HumanoidWalk-v0.zip"
+    assert process.returncode == 130, stderr[-3000:]
+    assert "Traceback" not in stderr
+    assert model.exists()
+    assert "last checkpoint" in stdout and "HumanoidWalk-v0.zip" in stdout
+
+
+# --------------------------------------------------------------------------- bad input
+@pytest.mark.parametrize(
+    ("args", "names"),
+    [
+        (["train", "--algo", "sac"], ["--algo", "sac", "tree-q"]),
+        (["train", "--algo", "random", "--env", "Walker2d-v4"], ["--env", "Walker2d-v4", "HumanoidWalk-v0"]),
+        (["train", "--algo", "random", "-n", "-5"], ["-n", "-5"]),
+        (["train", "--algo", "random", "--env-kwargs", "friction=0.1"], ["--env-kwargs", "key:value"]),
+        (["train", "--algo", "random", "--env-kwargs", "gravity:3"], ["--env-kwargs", "gravity", "friction"]),
+        (["compare", "--algos", "random", "nope"], ["--algo", "nope"]),
+        (["compare", "--envs", "CartPole-v1"], ["--env", "CartPole-v1"]),
+        (["compare", "-n", "-1"], ["-n", "-1"]),
+        (["enjoy", "--algo", "dqn", "-f", "no_such_folder"], ["-f/--folder", "no_such_folder"]),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_code_2(tmp_path: pathlib.Path, args: list[str], names: list[str]) -> None:
+    result = run_cli(*args, cwd=tmp_path)
+    assert result.returncode == 2, (result.stdout, result.stderr)
+    assert "Traceback" not in result.stderr
+    errors = [line for line in result.stderr.splitlines() if "error:" in line]
+    assert len(errors) == 1, result.stderr
+    for name in names:
+        assert name in errors[0], (name, errors[0])
+
+
+# --------------------------------------------------------------------------- small parts
+def test_key_values_parse_yaml_scalars_and_reject_malformed_items() -> None:
+    assert parse_key_values(["friction:0.1", "balance_assist:false", "net:[64, 64]"], "--x") == {
+        "friction": 0.1,
+        "balance_assist": False,
+        "net": [64, 64],
+    }
+    for bad in ("friction", "friction:", ":0.1"):
+        with pytest.raises(UsageError, match="--x"):
+            parse_key_values([bad], "--x")
+
+
+def test_mean_ci_matches_students_t_by_hand() -> None:
+    mean, half = mean_ci([1.0, 2.0, 3.0])
+    # sd 1, n 3: t(0.975, 2) * 1 / sqrt(3) = 4.303 / 1.732
+    assert mean == pytest.approx(2.0) and half == pytest.approx(4.303 / 3**0.5, rel=1e-4)
+    _, single = mean_ci([5.0])
+    assert single != single  # NaN: one seed has no interval
