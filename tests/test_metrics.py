@@ -135,16 +135,16 @@ def test_runner_logs_a_baseline_under_the_walk_keys(tmp_path):
 
 
 def test_callback_logs_an_sb3_learner_under_the_same_keys(tmp_path):
-    env = PostureActions(gym.make("HumanoidWalk-v0", balance_assist=True, max_episode_steps=100), decision_interval=5)
-    callback = WalkingMetricsCallback(interval_seconds=1.0)
-    model = DQN(
-        "MlpPolicy", env, buffer_size=500, learning_starts=50, tensorboard_log=str(tmp_path), seed=0, device="cpu"
-    )
-    model.learn(60, callback=callback, tb_log_name="dqn")
+    env = PostureActions(gym.make("HumanoidWalk-v0", balance_assist=True, max_episode_steps=50), decision_interval=5)
+    callback = WalkingMetricsCallback(interval_seconds=0.5)
+    # No gradient step is needed to test the logging: learning starts after the run.
+    model = DQN("MlpPolicy", env, buffer_size=100, learning_starts=1000, tensorboard_log=str(tmp_path), device="cpu")
+    model.learn(24, callback=callback, tb_log_name="dqn")
     env.close()
     assert callback.metrics is not None
-    assert callback.metrics.control_steps == 300  # 60 decisions of 5 control steps
-    assert len(callback.metrics.intervals) == 5 and len(callback.metrics.episodes) == 3
+    assert callback.metrics.control_steps == 120  # 24 decisions of 5 control steps
+    assert len(callback.metrics.intervals) == 4 and len(callback.metrics.episodes) == 2
     scalars = tensorboard_scalars(str(tmp_path / "dqn_1"))
-    assert [e.step for e in scalars[KEY_FORWARD_VELOCITY]] == [60, 120, 180, 240, 300]
+    assert [e.step for e in scalars[KEY_FORWARD_VELOCITY]] == [30, 60, 90, 120]
+    assert [e.step for e in scalars[KEY_EPISODE_LENGTH]] == [50, 100]
     assert KEY_DISTANCE in scalars and KEY_FALLS_PER_MIN in scalars
