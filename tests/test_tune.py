@@ -23,13 +23,13 @@ from optuna.trial import TrialState
 
 from humanoid_walk_cli.__main__ import main
 from humanoid_walk_cli.algos import ALGOS
-from humanoid_walk_cli.study_queue import StudyHandle, create_or_join
+from humanoid_walk_cli.study_queue import StudyHandle, claim, create_or_join, fail_stale, work
 from humanoid_walk_cli.study_storage import Liveness, open_storage
-from humanoid_walk_cli.tune_objective import HYPERPARAMS_ATTR, TuneConfig
-from humanoid_walk_cli.tune_spaces import SEARCH_SPACES
+from humanoid_walk_cli.tune_objective import HYPERPARAMS_ATTR, TuneConfig, objective
+from humanoid_walk_cli.tune_spaces import SEARCH_SPACES, search_space
 
-# A trial: 60 decisions (300 control steps) of training, two greedy evaluations of 60 control steps.
-TINY = ["--algo", "tree-q", "-n", "60", "--n-evaluations", "2", "--eval-steps", "60", "--heartbeat", "1"]
+# A trial: 40 decisions (200 control steps) of training, two greedy evaluations of 40 control steps.
+TINY = ["--algo", "tree-q", "-n", "40", "--n-evaluations", "2", "--eval-steps", "40", "--heartbeat", "1"]
 
 
 def _cli(*args: str) -> list[str]:
@@ -50,6 +50,12 @@ def _storage_url(kind: str, tmp_path: pathlib.Path, request: pytest.FixtureReque
 
 def _load(url: str, name: str) -> optuna.Study:
     return optuna.load_study(study_name=name, storage=open_storage(url, Liveness(1, 3)))
+
+
+def _queue(study: optuna.Study, n: int) -> int:
+    for _ in range(n):
+        study.enqueue_trial({})
+    return n
 
 
 def _trials_ran(stdout: str) -> list[int]:
@@ -106,15 +112,19 @@ def test_two_processes_share_one_study_without_losing_or_duplicating_a_trial(
 ) -> None:
     url = _storage_url(kind, tmp_path, request)
     command = _cli("tune", *TINY, "--n-trials", "4", "--storage", url, "--study-name", "shared", "-f", str(tmp_path))
+    # On the journal file the first command runs two worker processes itself (-j 2): three workers.
+    jobs = ["-j", "2"] if kind == "journal" else []
     workers = [
-        subprocess.Popen(command, cwd=tmp_path, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        for _ in range(2)
+        subprocess.Popen(
+            [*command, *extra], cwd=tmp_path, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        )
+        for extra in (jobs, [])
     ]
     outputs = [worker.communicate(timeout=240) for worker in workers]
     for worker, (_, err) in zip(workers, outputs):
         assert worker.returncode == 0, err[-2000:]
     ran = [_trials_ran(out) for out, _ in outputs]
-    # Every trial ran in exactly one of the two processes, and the study holds exactly the four asked for.
+    # Every trial ran in exactly one worker, and the study holds exactly the four asked for.
     assert sorted(ran[0] + ran[1]) == [0, 1, 2, 3], ran
     study = _load(url, "shared")
     assert [t.number for t in study.trials] == [0, 1, 2, 3]
@@ -142,14 +152,11 @@ def _wait_for_running_trial(url: str, name: str, worker: subprocess.Popen, timeo
     raise AssertionError("no trial started running")
 
 
-@pytest.mark.parametrize("kind", ["sqlite", "journal"])
-def test_a_worker_killed_mid_trial_leaves_the_study_for_the_next_worker(
-    kind: str, tmp_path: pathlib.Path, request: pytest.FixtureRequest
-) -> None:
-    url = _storage_url(kind, tmp_path, request)
-    # Longer trials (150 decisions) so that the kill lands inside one.
+def test_a_worker_killed_mid_trial_leaves_the_study_for_the_next_worker(tmp_path: pathlib.Path) -> None:
+    url = f"sqlite:///{tmp_path / 'studies.db'}"  # Optuna's own heartbeat (the journal's lease: below)
+    # Longer trials (100 decisions) so that the kill lands inside one.
     command = _cli(
-        "tune", *TINY, "-n", "150", "--grace", "3", "--n-trials", "3", "--storage", url, "--study-name", "dies"
+        "tune", *TINY, "-n", "100", "--grace", "3", "--n-trials", "3", "--storage", url, "--study-name", "dies"
     )
     first = subprocess.Popen(
         command, cwd=tmp_path, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
@@ -170,6 +177,37 @@ def test_a_worker_killed_mid_trial_leaves_the_study_for_the_next_worker(
     assert retry.state in (TrialState.COMPLETE, TrialState.PRUNED)
     assert retry.params == next(t for t in trials if t.number == killed).params
     assert sorted(_trials_ran(second.stdout)) == sorted(n for n, s in states.items() if s != TrialState.FAIL)
+
+
+def test_on_a_journal_file_a_live_trial_keeps_its_lease_and_a_silent_one_is_run_again(
+    tmp_path: pathlib.Path,
+) -> None:
+    liveness = Liveness(heartbeat_seconds=1, grace_seconds=2)
+    handle = StudyHandle(open_storage(str(tmp_path / "studies.log"), liveness), "lease", liveness)
+    create_or_join(handle, {"command": "tune"}, lambda study: _queue(study, 2))
+    # A worker claims trial 0, draws its parameters and dies: no sign of life follows.
+    dead = claim(handle, handle.load())
+    assert dead is not None and dead.number == 0
+    search_space("tree-q")(dead)
+    time.sleep(liveness.grace_seconds + 0.5)
+    # The next worker's sweep fails it and queues a copy with the same parameters (trial 2).
+    assert fail_stale(handle, handle.load()) == [0]
+    config = TuneConfig("tree-q", "HumanoidWalk-v0", n_timesteps=40, n_evaluations=1, eval_steps=30)
+    stale_seen_while_running: list[list[int]] = []
+
+    def slow_objective(trial: optuna.Trial) -> float:
+        if not stale_seen_while_running:
+            # Longer than the grace period: another worker's sweep must leave this live trial alone.
+            time.sleep(liveness.grace_seconds + 1.0)
+            stale_seen_while_running.append(fail_stale(handle, handle.load()))
+        return objective(config, trial)
+
+    ran = work(handle, slow_objective, poll_seconds=0.2)
+    trials = handle.load().trials
+    assert stale_seen_while_running == [[]]
+    assert trials[0].state == TrialState.FAIL
+    assert sorted(ran) == [1, 2] and all(t.state in (TrialState.COMPLETE, TrialState.PRUNED) for t in trials[1:])
+    assert trials[2].system_attrs["failed_trial"] == 0 and trials[2].params == trials[0].params
 
 
 # --------------------------------------------------------------------------- compare over a study
@@ -226,8 +264,6 @@ def test_every_search_space_gives_arguments_its_agent_accepts(algo: str, tmp_pat
 
 
 def test_a_tree_q_trial_that_goes_badly_is_pruned(tmp_path: pathlib.Path) -> None:
-    from humanoid_walk_cli.tune_objective import objective
-
     config = TuneConfig("tree-q", "HumanoidWalk-v0", n_timesteps=40, n_evaluations=2, eval_steps=30)
     # A pruner that prunes everything past its warm-up: the first intermediate report stops training.
     study = optuna.create_study(direction="maximize", pruner=optuna.pruners.ThresholdPruner(lower=1e9))
