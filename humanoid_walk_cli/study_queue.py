@@ -11,6 +11,7 @@ queues one trial per run, its description in the trial's user attributes."""
 from __future__ import annotations
 
 import json
+import math
 import sys
 import threading
 import time
@@ -34,6 +35,7 @@ LEASE_KEY = "humanoid_walk:lease"
 UNFINISHED = (TrialState.WAITING, TrialState.RUNNING)
 
 Objective = Callable[[optuna.Trial], float]
+STALE_MESSAGE = "trial {number} was failed as stale by another worker meanwhile; its result is dropped (a copy reruns)"
 
 
 @dataclass
@@ -162,6 +164,8 @@ class Heartbeat:
                 self.beat()
             except UpdateFinishedTrialError:
                 return  # told meanwhile (or failed as stale by another worker): nothing left to keep alive
+            except Exception as error:  # a storage hiccup: keep beating, or the trial goes stale while it runs
+                print(f"heartbeat of trial id {self.trial_id}: {type(error).__name__}: {error}", file=sys.stderr)
 
     def __enter__(self) -> Heartbeat:
         self.beat()
@@ -226,6 +230,14 @@ def claim(handle: StudyHandle, study: optuna.Study) -> optuna.Trial | None:
     return None
 
 
+def _tell(study: optuna.Study, trial: optuna.Trial, value: float | None = None, **state: Any) -> TrialState:
+    """``study.tell``; a trial that another worker failed as stale meanwhile stays failed (its copy counts)."""
+    frozen = study.tell(trial, value, skip_if_finished=True, **state)
+    if frozen.state == TrialState.FAIL and state.get("state") != TrialState.FAIL:
+        print(STALE_MESSAGE.format(number=trial.number), file=sys.stderr)
+    return frozen.state
+
+
 def run_trial(handle: StudyHandle, study: optuna.Study, trial: optuna.Trial, objective: Objective) -> TrialState:
     """Run the objective on a claimed trial under a heartbeat and tell the study how it ended.
 
@@ -237,21 +249,34 @@ def run_trial(handle: StudyHandle, study: optuna.Study, trial: optuna.Trial, obj
     :param trial: the claimed trial
     :param objective: returns the trial's value, or raises ``optuna.TrialPruned``
     """
-    with Heartbeat(handle, trial._trial_id):
-        try:
-            value = objective(trial)
-        except optuna.TrialPruned:
-            return study.tell(trial, state=TrialState.PRUNED).state
-        except KeyboardInterrupt:
-            # Stopped by the user, not by the trial: queue it again for the next worker, as a stale one is.
-            frozen = study.tell(trial, state=TrialState.FAIL)
-            handle.liveness.retry_callback()(study, frozen)
-            raise
-        except Exception as error:  # one bad trial must not stop the sweep
-            trial.set_user_attr("error", f"{type(error).__name__}: {error}")
-            print(f"trial {trial.number} failed: {type(error).__name__}: {error}", file=sys.stderr)
-            return study.tell(trial, state=TrialState.FAIL).state
-        return study.tell(trial, value).state
+    try:
+        with Heartbeat(handle, trial._trial_id):
+            try:
+                value = objective(trial)
+            except optuna.TrialPruned:
+                return _tell(study, trial, state=TrialState.PRUNED)
+            except KeyboardInterrupt:
+                # Stopped by the user, not by the trial: queue it again for the next worker, as a stale one is
+                # (unless a sweep already did, having found it stale).
+                if handle.storage.get_trial(trial._trial_id).state == TrialState.RUNNING:
+                    frozen = study.tell(trial, state=TrialState.FAIL, skip_if_finished=True)
+                    handle.liveness.retry_callback()(study, frozen)
+                raise
+            except UpdateFinishedTrialError:
+                raise
+            except Exception as error:  # one bad trial must not stop the sweep
+                trial.set_user_attr("error", f"{type(error).__name__}: {error}")
+                print(f"trial {trial.number} failed: {type(error).__name__}: {error}", file=sys.stderr)
+                return _tell(study, trial, state=TrialState.FAIL)
+            if math.isnan(value):
+                trial.set_user_attr("error", "the objective returned NaN")
+                return _tell(study, trial, state=TrialState.FAIL)
+            return _tell(study, trial, value)
+    except UpdateFinishedTrialError:
+        # Another worker failed it as stale meanwhile (this worker fell silent for longer than the grace
+        # period) and queued a copy: that copy's result counts, this one is dropped.
+        print(STALE_MESSAGE.format(number=trial.number), file=sys.stderr)
+        return TrialState.FAIL
 
 
 def work(handle: StudyHandle, objective: Objective, poll_seconds: float = 1.0) -> list[int]:

@@ -98,7 +98,9 @@ class TunePlan:
         sampler = (
             optuna.samplers.RandomSampler()
             if self.sampler == "random"
-            else optuna.samplers.TPESampler(n_startup_trials=self.n_startup_trials)
+            # constant_liar: a worker's TPE counts the trials running elsewhere, so that workers
+            # starting together do not all propose the same point.
+            else optuna.samplers.TPESampler(n_startup_trials=self.n_startup_trials, constant_liar=True)
         )
         pruner = (
             optuna.pruners.NopPruner()

@@ -63,8 +63,19 @@ class TuneConfig:
             raise UsageError(f"--n-evaluations: must be >= 1, got {self.n_evaluations}")
         if self.eval_steps < 1:
             raise UsageError(f"--eval-steps: must be >= 1 control step, got {self.eval_steps}")
-        # Resolves the algo, the env id, the YAML entry and the env kwargs, raising on bad ones.
-        self.prepare({}, None)
+        # Resolves the algo, the env id, the YAML entry and the env kwargs, raising on bad ones ...
+        run = self.prepare({}, None)
+        # ... and builds the agent once with the fixed overrides, so that a bad one is one error now
+        # rather than every trial failing later.
+        venv = build_venv(run, 1, self.seed, monitor=False)
+        try:
+            run.spec.build(venv, run.settings, self.seed, None)
+        except ValueError as error:
+            if isinstance(error, UsageError):
+                raise
+            raise UsageError(f"--hyperparams: {self.algo} rejects {self.hyperparams}: {error}") from error
+        finally:
+            venv.close()
 
     def prepare(self, sampled: dict[str, Any], trial_number: int | None) -> PreparedRun:
         """The run of one trial: the YAML entry, the fixed overrides, then the sampled values.

@@ -294,6 +294,7 @@ def _error_line(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
         (["--algo", "tree-q", "--sampler", "grid"], "--sampler: unknown 'grid'; allowed: tpe, random"),
         (["--algo", "tree-q", "--heartbeat", "5", "--grace", "5"], "--grace: must exceed --heartbeat (5 s), got 5"),
         (["--algo", "tree-q", "--hyperparams", "n_step"], "--hyperparams: expected key:value"),
+        (["--algo", "tree-q", "--hyperparams", "n_step:0"], "--hyperparams: tree-q rejects {'n_step': 0}: n_step must"),
     ],
 )
 def test_bad_tune_input_gives_one_line_and_exit_code_2(
