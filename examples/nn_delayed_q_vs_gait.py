@@ -62,6 +62,26 @@ def summary_row(metrics: Any) -> dict[str, float]:
     }
 
 
+def target_drift(env: gym.Env, unit: np.ndarray, seed: int, steps: int = 240) -> list[float]:
+    """How far the nets' integrated joint targets stray from the teacher's trajectory at the same phase
+    (mean over the controlled joints, radians) after 1, 2, 3 and 4 cycles, or up to the first fall."""
+    wrapper = env
+    while not hasattr(wrapper, "controller"):
+        wrapper = wrapper.env
+    teacher = wrapper.controller.teacher
+    index = wrapper.joint_index
+    env.reset(seed=seed)
+    drift = []
+    for _ in range(steps):
+        # The targets the step is about to move from, against the teacher's at this phase.
+        drift.append(float(np.mean(np.abs(wrapper.targets[index] - teacher.targets_at(wrapper.phase)[index]))))
+        _, _, terminated, truncated, _ = env.step(unit)
+        if terminated or truncated:
+            break
+    cycle = wrapper.cycle_steps
+    return [drift[min(k * cycle, len(drift) - 1)] for k in (1, 2, 3, 4)]
+
+
 def measure(env_id: str, assist: bool, budget: int, seed: int, setting: str, eval_steps: int) -> dict[str, Any]:
     kwargs = SETTINGS[setting]
     coordinated = bool(kwargs.get("coordinated", False))
@@ -73,7 +93,7 @@ def measure(env_id: str, assist: bool, budget: int, seed: int, setting: str, eva
     results: dict[str, Any] = {
         "train_seconds": train_seconds,
         "imitation_converged": model.imitation_converged,
-        "imitation_relative_mse": model.imitation_history[-1][2].tolist(),
+        "imitation_relative_mse": model.imitation_history[-1][2].tolist() if model.imitation_history else None,
     }
     env = make_env(env_id, assist, coordinated)
     results["teacher"] = summary_row(run_policy(FixedAction(unit), env, eval_steps, seed=1000 + seed))
@@ -82,6 +102,8 @@ def measure(env_id: str, assist: bool, budget: int, seed: int, setting: str, eva
         env = make_env(env_id, assist, coordinated)
         env.controller = model.make_controller()
         results[name] = summary_row(run_policy(policy, env, eval_steps, seed=1000 + seed))
+        if name == "nets":
+            results["nets_target_drift_rad"] = target_drift(env, unit, seed=1000 + seed)
         env.close()
     return results
 

@@ -62,7 +62,7 @@ def trained(tmp_path_factory):
         imitation_chunk_size=500,
         tensorboard_log=str(log_dir),
     )
-    model.learn(2000, callback=counter, imitation_fraction=0.5, log_interval=1)
+    model.learn(2000, callback=counter, imitation_fraction=0.5, log_interval=1, progress_bar=True)
     return model, log_dir, counter
 
 

@@ -23,7 +23,7 @@ import numpy as np
 import torch as th
 from gymnasium import spaces
 from stable_baselines3.common.base_class import BaseAlgorithm
-from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.callbacks import BaseCallback, ConvertCallback
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 from stable_baselines3.common.utils import LinearSchedule, safe_mean
@@ -414,7 +414,12 @@ class NNDelayedQ(BaseAlgorithm):
         fraction = self.imitation_fraction if imitation_fraction is None else imitation_fraction
         fraction = _check_fraction("imitation_fraction", fraction)
         th.set_num_threads(1)  # tiny nets: one thread is faster, and leaves the other core to physics
-        callbacks = [] if callback is None else (list(callback) if isinstance(callback, list) else [callback])
+        if callback is None:
+            callbacks: list[BaseCallback] = []
+        elif isinstance(callback, list):
+            callbacks = list(callback)
+        else:
+            callbacks = [callback if isinstance(callback, BaseCallback) else ConvertCallback(callback)]
         if self.walking_metrics:
             callbacks.append(WalkingMetricsCallback())
         start_steps = 0 if reset_num_timesteps else self.num_timesteps
