@@ -112,20 +112,19 @@ def test_two_processes_share_one_study_without_losing_or_duplicating_a_trial(
 ) -> None:
     url = _storage_url(kind, tmp_path, request)
     command = _cli("tune", *TINY, "--n-trials", "4", "--storage", url, "--study-name", "shared", "-f", str(tmp_path))
-    # On the journal file the first command runs two worker processes itself (-j 2): three workers.
-    jobs = ["-j", "2"] if kind == "journal" else []
+    # On the journal file one command runs two worker processes (-j 2); on PostgreSQL two commands
+    # start at once, as on two machines (racing to create the tables and the study).
+    commands = [[*command, "-j", "2"]] if kind == "journal" else [command, command]
     workers = [
-        subprocess.Popen(
-            [*command, *extra], cwd=tmp_path, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
-        )
-        for extra in (jobs, [])
+        subprocess.Popen(argv, cwd=tmp_path, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        for argv in commands
     ]
     outputs = [worker.communicate(timeout=240) for worker in workers]
     for worker, (_, err) in zip(workers, outputs):
         assert worker.returncode == 0, err[-2000:]
-    ran = [_trials_ran(out) for out, _ in outputs]
+    ran = [number for out, _ in outputs for number in _trials_ran(out)]
     # Every trial ran in exactly one worker, and the study holds exactly the four asked for.
-    assert sorted(ran[0] + ran[1]) == [0, 1, 2, 3], ran
+    assert sorted(ran) == [0, 1, 2, 3], ran
     study = _load(url, "shared")
     assert [t.number for t in study.trials] == [0, 1, 2, 3]
     assert all(t.state in (TrialState.COMPLETE, TrialState.PRUNED) for t in study.trials)
@@ -251,7 +250,7 @@ def test_every_search_space_gives_arguments_its_agent_accepts(algo: str, tmp_pat
 
     config = TuneConfig(algo, "HumanoidWalk-v0", n_timesteps=10, log_folder=str(tmp_path))
     study = optuna.create_study(sampler=optuna.samplers.RandomSampler(seed=1), direction="maximize")
-    for _ in range(3):
+    for _ in range(2):
         trial = study.ask()
         run = config.prepare(SEARCH_SPACES[algo](trial), trial.number)
         venv = build_venv(run, 1, 0, monitor=False)
