@@ -149,12 +149,16 @@ def compare_on_study(config: Any, storage_url: str, study_name: str | None, hear
     :param heartbeat: seconds between signs of life of a running run (stale after 3x)
     :return: 0, 1 if a run failed or none finished, 130 if interrupted
     """
-    from humanoid_walk_cli.compare import runs_of, write_outputs
+    import optuna
+
+    from humanoid_walk_cli.compare import _check_envs, runs_of, write_outputs
     from humanoid_walk_cli.study_queue import UNFINISHED, StudyHandle, counts, create_or_join
 
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
     liveness = Liveness(heartbeat, 3 * heartbeat)
     name = study_name if study_name is not None else "compare"
     runs = runs_of(config)
+    _check_envs(runs)  # compare's own check: a bad --env-kwargs is a usage error before any run starts
     run_configs = [dataclasses.asdict(r.config) for r in runs]
     handle = StudyHandle(open_storage(storage_url, liveness), name, liveness)
 
@@ -192,4 +196,3 @@ def compare_on_study(config: Any, storage_url: str, study_name: str | None, hear
     tally = ", ".join(f"{n} {state}" for state, n in sorted(counts(study).items()))
     print(f"compare: {tally}; merged {len(summaries)} runs into {', '.join(str(p) for p in written)}")
     return 1 if failed else 0
-

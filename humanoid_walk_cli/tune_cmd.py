@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import logging
 import multiprocessing as mp
 import pathlib
 from dataclasses import dataclass
@@ -92,6 +91,9 @@ class TunePlan:
     def handle(self) -> Any:
         """The study handle of this process (its own storage connection, sampler and pruner)."""
         import optuna
+
+        # Optuna logs every trial at INFO; the command prints its own line per trial.
+        optuna.logging.set_verbosity(optuna.logging.WARNING)
 
         from humanoid_walk_cli.study_queue import StudyHandle
 
@@ -246,7 +248,3 @@ def run_tune(args: argparse.Namespace) -> int:
         return 1
     print(f"tune: {tally}; best trial {best.number}: {best.value:.3f} m/s; hyperparameters -> {plan.output}")
     return 0
-
-
-# Optuna logs every trial at INFO; the command prints its own line per trial.
-logging.getLogger("optuna").setLevel(logging.WARNING)

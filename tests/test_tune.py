@@ -323,3 +323,11 @@ def test_joining_a_study_made_with_other_settings_is_refused(
     line = _error_line(capsys, argv)
     assert "--study-name: study 'mine' was made with other settings (algo: 'dqn' there, 'tree-q' here" in line
 
+
+
+def test_compare_with_a_bad_storage_gives_one_line_and_exit_code_2(
+    capsys: pytest.CaptureFixture[str], tmp_path: pathlib.Path
+) -> None:
+    argv = ["compare", "--algos", "random", "--envs", "HumanoidWalk-v0", "-o", str(tmp_path), "--storage", "nowhere"]
+    line = _error_line(capsys, argv)
+    assert line.startswith("humanoid-walk compare: error: --storage: cannot tell the storage of 'nowhere'"), line
