@@ -195,7 +195,11 @@ def _work(plan: TunePlan) -> list[int]:
     handle = plan.handle()
 
     def run(trial: optuna.Trial) -> float:
-        value = objective(plan.config, trial)
+        try:
+            value = objective(plan.config, trial)
+        except optuna.TrialPruned as pruned:
+            print(f"tune: trial {trial.number}: {pruned}", flush=True)
+            raise
         print(f"tune: trial {trial.number}: {value:.3f} m/s", flush=True)
         return value
 
