@@ -3,12 +3,15 @@ logs the walk/* metrics to tensorboard, then runs the greedy policy and prints i
 
     .venv/bin/python examples/sb3_baselines.py dqn                        # 20k decisions = 100k control steps
     .venv/bin/python examples/sb3_baselines.py ppo --env HumanoidWalkSlippery-v0 --timesteps 50000
+    .venv/bin/python examples/sb3_baselines.py ppo --timesteps 20000 --overrides \
+        '{"env_wrapper": [{"humanoid_walk_env.wrappers.PostureActions": {"decision_interval": 5}}], "n_steps": 512}'
     tensorboard --logdir runs/sb3
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 
 import torch
 
@@ -26,12 +29,13 @@ def main() -> None:
     parser.add_argument("--timesteps", type=int, default=None, help="agent steps (default: the YAML's n_timesteps)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--tb-dir", default="runs/sb3")
+    parser.add_argument("--overrides", type=json.loads, default={}, help="JSON object of YAML keys that win")
     parser.add_argument("--eval-steps", type=int, default=3000, help="control steps of the greedy evaluation")
     args = parser.parse_args()
     torch.set_num_threads(1)  # small nets: threads only contend with the physics on 2 cores
 
     timesteps = args.timesteps or sb3.default_timesteps(args.algo, args.env)
-    model = sb3.build_model(args.algo, args.env, seed=args.seed, tensorboard_log=args.tb_dir)
+    model = sb3.build_model(args.algo, args.env, overrides=args.overrides, seed=args.seed, tensorboard_log=args.tb_dir)
     dt = model.env.get_attr("dt")[0]
     callback = WalkingMetricsCallback(interval_seconds=WINDOW_STEPS * dt)
     model.learn(timesteps, callback=callback, tb_log_name=f"{args.algo}-{args.env}")
@@ -39,7 +43,8 @@ def main() -> None:
     print(f"{args.algo} on {args.env}: velocity per {WINDOW_STEPS}-control-step window while training:")
     print(windows)
 
-    eval_env = sb3.make_env(args.env, sb3.load_hyperparams(args.algo, args.env), seed=args.seed + 1000)
+    hyperparams = {**sb3.load_hyperparams(args.algo, args.env), **args.overrides}
+    eval_env = sb3.make_env(args.env, hyperparams, seed=args.seed + 1000)
     s = run_policy(model, eval_env, args.eval_steps, deterministic=True).summary()
     print(
         f"greedy: velocity {s.forward_velocity:.2f} m/s, distance {s.mean_distance:.2f} m per episode, "
