@@ -95,7 +95,7 @@ def build_parser() -> argparse.ArgumentParser:
     comp.add_argument(
         "--quick",
         action="store_true",
-        help="preset: 2 seeds x 3000 control steps, 2 s intervals (a few minutes on 2 cores)",
+        help="preset: 2 seeds x 2000 control steps, 2 s intervals (a few minutes on 2 cores)",
     )
     add_queue_arguments(comp)  # --storage/--study-name: the runs shared through an Optuna study
     add_tune_parser(sub)

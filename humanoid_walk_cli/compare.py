@@ -56,8 +56,8 @@ class CompareConfig:
     command: str = ""
 
 
-#: ``--quick``: every agent on both grounds, 2 seeds, 3,000 control steps (50 s simulated) per run.
-QUICK = {"seeds": 2, "control_steps": 3000, "interval_seconds": 2.0, "eval_steps": 1000}
+#: ``--quick``: every agent on both grounds, 2 seeds, 2,000 control steps (33 s simulated) per run.
+QUICK = {"seeds": 2, "control_steps": 2000, "interval_seconds": 2.0, "eval_steps": 1000}
 
 
 def runs_of(config: CompareConfig) -> list[PreparedRun]:

@@ -51,14 +51,16 @@ def plot_forward_velocity(
     """
     envs = list(curves)
     fig, axes = plt.subplots(1, len(envs), figsize=(6.5 * len(envs), 4.6), sharey=True, squeeze=False)
+    means: list[float] = [0.0, *(PAPER_TREE_PLATEAU.get(e, 0.0) for e in envs)]
     for ax, env_id in zip(axes[0], envs):
         for label, seeds in curves[env_id].items():
             if not seeds or min(len(v) for _, v in seeds) == 0:
                 continue
             t, mean, half = seed_band(seeds)
+            means += [float(np.nanmin(mean)), float(np.nanmax(mean))]
             (line,) = ax.plot(t, mean, label=f"{label} ({len(seeds)} seeds)", linewidth=1.6)
             if len(seeds) > 1:
-                ax.fill_between(t, mean - half, mean + half, color=line.get_color(), alpha=0.2, linewidth=0)
+                ax.fill_between(t, mean - half, mean + half, color=line.get_color(), alpha=0.12, linewidth=0)
         if env_id in PAPER_TREE_PLATEAU:
             ax.axhline(
                 PAPER_TREE_PLATEAU[env_id],
@@ -73,6 +75,10 @@ def plot_forward_velocity(
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="best")
     axes[0][0].set_ylabel("forward velocity per interval (m/s)")
+    # The axes follow the mean curves: with 2-3 seeds the t-intervals can be far wider, and would
+    # squash every curve into a flat line; they are clipped at the frame instead.
+    finite = [m for m in means if np.isfinite(m)]
+    axes[0][0].set_ylim(min(finite) - 0.4, max(finite) + 0.4)
     fig.suptitle(
         "Forward velocity while learning: mean and 95% interval over seeds" + (f"\n{subtitle}" if subtitle else ""),
         fontsize=10,
