@@ -157,7 +157,8 @@ def objective(config: TuneConfig, trial: optuna.Trial) -> float:
             result = evaluate(run, model)
             return math.nan if result is None else float(result["forward_velocity"])
 
-        callback = TrialEvalCallback(trial, score, max(1, budget // config.n_evaluations), config.verbose)
+        eval_every = max(1, budget // config.n_evaluations)
+        callback = TrialEvalCallback(trial, score, eval_every, config.n_evaluations, config.verbose)
         agent.learn(total_timesteps=budget, callback=callback)  # type: ignore[attr-defined]
         if callback.pruned:
             raise optuna.TrialPruned(f"pruned at step {callback.last_step()}")

@@ -18,6 +18,8 @@ class TrialEvalCallback(BaseCallback):
     :param trial: the Optuna trial
     :param evaluate: scores the model (higher is better), e.g. forward velocity of a greedy run
     :param eval_every: agent steps (summed over envs) between two evaluations
+    :param max_evaluations: evaluations during training at most: an algorithm that overshoots its
+        budget (PPO finishes its rollout of ``n_steps``) is not evaluated again and again past it
     :param verbose: 1 prints each evaluation
     """
 
@@ -26,6 +28,7 @@ class TrialEvalCallback(BaseCallback):
         trial: optuna.Trial,
         evaluate: Callable[[Any], float],
         eval_every: int,
+        max_evaluations: int | None = None,
         verbose: int = 0,
     ) -> None:
         super().__init__(verbose=verbose)
@@ -34,6 +37,7 @@ class TrialEvalCallback(BaseCallback):
         self.trial = trial
         self.evaluate = evaluate
         self.eval_every = int(eval_every)
+        self.max_evaluations = max_evaluations
         self.next_eval = self.eval_every
         self.evaluations: list[tuple[int, float]] = []
         self.pruned = False
@@ -50,6 +54,8 @@ class TrialEvalCallback(BaseCallback):
 
     def _on_step(self) -> bool:
         if self.num_timesteps < self.next_eval:
+            return True
+        if self.max_evaluations is not None and len(self.evaluations) >= self.max_evaluations:
             return True
         while self.next_eval <= self.num_timesteps:
             self.next_eval += self.eval_every

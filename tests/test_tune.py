@@ -209,6 +209,23 @@ def test_on_a_journal_file_a_live_trial_keeps_its_lease_and_a_silent_one_is_run_
     assert trials[2].system_attrs["failed_trial"] == 0 and trials[2].params == trials[0].params
 
 
+def test_a_trial_that_raises_fails_alone_and_the_worker_goes_on(tmp_path: pathlib.Path) -> None:
+    liveness = Liveness(heartbeat_seconds=1, grace_seconds=3)
+    handle = StudyHandle(open_storage(f"sqlite:///{tmp_path / 's.db'}", liveness), "raises", liveness)
+    create_or_join(handle, {"command": "tune"}, lambda study: _queue(study, 2))
+    config = TuneConfig("tree-q", "HumanoidWalk-v0", n_timesteps=20, n_evaluations=1, eval_steps=20)
+
+    def first_one_breaks(trial: optuna.Trial) -> float:
+        if trial.number == 0:
+            raise RuntimeError("the simulator exploded")
+        return objective(config, trial)
+
+    assert work(handle, first_one_breaks) == [0, 1]
+    first, second = handle.load().trials
+    assert first.state == TrialState.FAIL and first.user_attrs["error"] == "RuntimeError: the simulator exploded"
+    assert second.state == TrialState.COMPLETE and not [t for t in handle.load().trials if t.number > 1]
+
+
 # --------------------------------------------------------------------------- compare over a study
 def test_compare_workers_on_one_study_merge_into_one_table(tmp_path: pathlib.Path) -> None:
     url = f"sqlite:///{tmp_path / 'runs.db'}"
