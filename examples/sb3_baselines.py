@@ -30,6 +30,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--tb-dir", default="runs/sb3")
     parser.add_argument("--overrides", type=json.loads, default={}, help="JSON object of YAML keys that win")
+    parser.add_argument("--eval-seed", type=int, default=123, help="seed of the greedy evaluation's env")
     parser.add_argument("--eval-steps", type=int, default=3000, help="control steps of the greedy evaluation")
     args = parser.parse_args()
     torch.set_num_threads(1)  # small nets: threads only contend with the physics on 2 cores
@@ -44,7 +45,7 @@ def main() -> None:
     print(windows)
 
     hyperparams = {**sb3.load_hyperparams(args.algo, args.env), **args.overrides}
-    eval_env = sb3.make_env(args.env, hyperparams, seed=args.seed + 1000)
+    eval_env = sb3.make_env(args.env, hyperparams, seed=args.eval_seed)
     s = run_policy(model, eval_env, args.eval_steps, deterministic=True).summary()
     print(
         f"greedy: velocity {s.forward_velocity:.2f} m/s, distance {s.mean_distance:.2f} m per episode, "
