@@ -32,6 +32,9 @@ SETTINGS: dict[str, dict[str, Any]] = {
     "coordinated": {"coordinated": True},
     "lean": {"lean_thresholds": (-0.1, 0.1)},
     "all": {"phase_encoding": "sincos", "coordinated": True, "lean_thresholds": (-0.1, 0.1)},
+    # Nets that give the target at a phase, stepped by differences: no drift over cycles.
+    "target": {"net_output": "target"},
+    "target_sincos": {"net_output": "target", "phase_encoding": "sincos"},
 }
 
 

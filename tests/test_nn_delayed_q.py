@@ -177,6 +177,7 @@ def test_options_past_the_paper_run():
         ({"scales": (-0.8, 1.0)}, "scales"),
         ({"scales": (0.8, 1.2)}, "scales"),
         ({"phase_encoding": "fourier"}, "phase_encoding"),
+        ({"net_output": "torque"}, "net_output"),
         ({"imitation_fraction": 1.5}, "imitation_fraction"),
         ({"gamma": 2.0}, "gamma"),
         ({"lean_thresholds": (0.1, -0.1)}, "lean_thresholds"),
@@ -206,3 +207,27 @@ def test_hyperparameter_file_builds_the_model(env_id):
     env = wrap_for_nn_delayed_q(gym.make(env_id, **entry.pop("env_kwargs")), **wrapper_kwargs)
     model = NNDelayedQ(policy, env, **entry)
     assert model.delay == entry["delay"] and model.phase_encoding == entry["phase_encoding"]
+
+
+def test_target_nets_cannot_drift_over_a_cycle():
+    model = NNDelayedQ(
+        "NNDelayedQPolicy",
+        "HumanoidWalk-v0",
+        seed=2,
+        net_output="target",
+        phase_encoding="sincos",
+        imitation_chunk_size=400,
+        walking_metrics=False,
+    )
+    model.learn(900, imitation_fraction=1.0)
+    assert model.imitation_history[-1][2].max() < 1.0  # better than the mean target already
+    # Each step is f(next phase) - f(phase): over a whole cycle they telescope to zero, so the
+    # integrated targets return to where the cycle began, whatever the nets' error.
+    controller = model.make_controller()
+    obs = model.get_env().reset()[0, :-1]
+    steps = np.array([controller.propose(obs, k / model.cycle_steps) for k in range(model.cycle_steps)])
+    np.testing.assert_allclose(steps[:, model.joint_index].sum(axis=0), 0.0, atol=1e-9)
+    assert np.abs(steps[:, model.joint_index]).max() > 1e-3  # and they do move the joints
+    # The paper's step nets carry no such guarantee: their cycle sum is their accumulated error.
+    offsets = model.policy.nets.offsets
+    assert np.any(np.abs(offsets) > 0.05)  # targets are not centred on 0, steps are

@@ -169,3 +169,17 @@ def test_bad_delay_is_refused():
     for bad in (0, -2, 1.5):
         with pytest.raises(ValueError, match="delay"):
             DelayedTransitions(1, 1, bad)
+
+
+def test_output_range_sets_offset_and_scale():
+    nets = JointNets(["a", "b"], n_inputs=2)
+    nets.set_output_range(np.array([-0.1, -1.5]), np.array([0.1, -0.5]), margin=1.0)
+    np.testing.assert_allclose(nets.offsets, [0.0, -1.0])
+    np.testing.assert_allclose(nets.max_steps, [0.1, 0.5])
+    x = np.zeros((1, 2))
+    with th.no_grad():
+        nets.weights[-1].zero_()
+        for bias, low, high in ((20.0, None, -0.5), (-20.0, -1.5, None)):
+            nets.biases[-1].fill_(bias)  # saturate the tanh at either end
+            out = nets.predict_steps(x)[0, 1]
+            np.testing.assert_allclose(out, high if high is not None else low, atol=1e-6)

@@ -44,26 +44,45 @@ class FeatureReader:
         return net_features(phase, obs[:, self._left], obs[:, self._right], obs[:, self._pos], self.phase_encoding)
 
 
+NET_OUTPUTS = ("step", "target")
+
+
 class NetController:
     """
     ``propose(observation, phase)``: the teacher's proposal for every joint, with the controlled
     joints' entries replaced by the nets' steps.
 
+    With ``net_output="step"`` (the paper's) a net's output is the step itself. With ``"target"`` a
+    net gives the joint's target at a phase and the step is its difference between this step's phase
+    and the next one, f(phase + 1/cycle, x) - f(phase, x): the steps of a cycle then add up to about
+    zero whatever the net's error, so the targets cannot drift away cycle after cycle.
+
     :param teacher: the controller the nets imitate (``baselines.HandCodedGait``)
     :param nets: the per-joint nets, in the order of ``joint_index``
     :param reader: reads the nets' inputs from an observation
     :param joint_index: action indices of the joints the nets drive
+    :param net_output: ``"step"`` or ``"target"``
+    :param cycle_steps: control steps per cycle (for ``"target"``); default: the teacher's
     """
 
     def __init__(
-        self, teacher: JointController, nets: JointNets, reader: FeatureReader, joint_index: np.ndarray
+        self,
+        teacher: JointController,
+        nets: JointNets,
+        reader: FeatureReader,
+        joint_index: np.ndarray,
+        net_output: str = "step",
+        cycle_steps: int | None = None,
     ) -> None:
+        if net_output not in NET_OUTPUTS:
+            raise ValueError(f"net_output must be one of {NET_OUTPUTS}, got {net_output!r}")
         self.teacher = teacher
         self.nets = nets
         self.reader = reader
         self.joint_index = np.asarray(joint_index, dtype=np.int64)
+        self.net_output = net_output
         # ScaledControllerActions reads the cycle length from its controller.
-        self.cycle_steps = getattr(teacher, "cycle_steps", None)
+        self.cycle_steps = cycle_steps if cycle_steps is not None else getattr(teacher, "cycle_steps", None)
 
     def propose(self, observation: np.ndarray, phase: float) -> np.ndarray:
         """
@@ -72,5 +91,12 @@ class NetController:
         :return: radians, one per env joint in action order
         """
         proposal = np.array(self.teacher.propose(observation, phase), dtype=np.float64)
-        proposal[self.joint_index] = self.nets.predict_steps(self.reader.features(observation, phase))[0]
+        if self.net_output == "step":
+            proposal[self.joint_index] = self.nets.predict_steps(self.reader.features(observation, phase))[0]
+        else:
+            both = self.reader.features(
+                np.stack([observation, observation]), [(phase + 1.0 / self.cycle_steps) % 1.0, phase]
+            )
+            next_and_now = self.nets.predict_steps(both)
+            proposal[self.joint_index] = next_and_now[0] - next_and_now[1]
         return proposal

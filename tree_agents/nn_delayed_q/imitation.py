@@ -17,16 +17,23 @@ from tree_agents.nn_delayed_q.controller import FeatureReader
 from tree_agents.nn_delayed_q.imitation_trainer import ImitationTrainer
 
 
-def teacher_steps(teacher: JointController, observations: np.ndarray, joint_index: np.ndarray) -> np.ndarray:
+def teacher_labels(
+    teacher: JointController, observations: np.ndarray, joint_index: np.ndarray, net_output: str = "step"
+) -> np.ndarray:
     """
-    The teacher's step for each controlled joint, from wrapped observations (phase last).
+    What the nets learn for each controlled joint, from wrapped observations (phase last): the
+    teacher's step (``net_output="step"``, the paper's), or its target at the phase (``"target"``,
+    which needs the teacher's ``targets_at``).
 
     :param teacher: the controller being imitated
     :param observations: ScaledControllerActions observations, shape (batch, obs_dim + 1)
     :param joint_index: action indices of the controlled joints
+    :param net_output: ``"step"`` or ``"target"``
     :return: radians, shape (batch, n_joints)
     """
     obs = np.atleast_2d(observations)
+    if net_output == "target":
+        return np.asarray(teacher.targets_at(obs[:, -1].astype(np.float64)))[:, joint_index]
     return np.stack([np.asarray(teacher.propose(o[:-1], float(o[-1])))[joint_index] for o in obs])
 
 
@@ -42,8 +49,9 @@ class ImitationPhase:
     :param gradient_steps: Adam steps after each chunk
     :param threshold: stop when every joint's held-out MSE is below this fraction of the MSE of
         predicting the mean step
-    :param step_margin: each net's output scale is the largest step of the first chunk times this,
-        so that the tanh need not saturate to reach the teacher's largest step
+    :param step_margin: each net's output range is the range of the first chunk's labels widened by
+        this, so that the tanh need not saturate to reach the teacher's extremes
+    :param net_output: what the nets learn, see :func:`teacher_labels`
     """
 
     def __init__(
@@ -56,6 +64,7 @@ class ImitationPhase:
         gradient_steps: int = 100,
         threshold: float = 0.05,
         step_margin: float = 1.25,
+        net_output: str = "step",
     ) -> None:
         self.trainer = trainer
         self.teacher = teacher
@@ -65,6 +74,7 @@ class ImitationPhase:
         self.gradient_steps = int(gradient_steps)
         self.threshold = float(threshold)
         self.step_margin = float(step_margin)
+        self.net_output = net_output
         self._x: list[np.ndarray] = []
         self._y: list[np.ndarray] = []
         self.converged = False
@@ -81,7 +91,7 @@ class ImitationPhase:
         obs = np.asarray(observations)[np.asarray(valid, dtype=bool)]
         if len(obs):
             self._x.append(self.reader.features(obs, obs[:, -1]))
-            self._y.append(teacher_steps(self.teacher, obs, self.joint_index))
+            self._y.append(teacher_labels(self.teacher, obs, self.joint_index, self.net_output))
         return sum(len(x) for x in self._x) >= self.chunk_size
 
     def finish_chunk(self) -> tuple[np.ndarray, np.ndarray]:
@@ -94,7 +104,11 @@ class ImitationPhase:
         self._x, self._y = [], []
         if self.trainer.n_examples == 0:
             # "Scaled to the joint's largest step": known once the teacher has walked a while.
-            self.trainer.nets.set_max_steps(np.maximum(np.abs(y).max(axis=0), 1e-6) * self.step_margin)
+            if self.net_output == "step":
+                largest = np.abs(y).max(axis=0)
+                self.trainer.nets.set_output_range(-largest, largest, self.step_margin)
+            else:
+                self.trainer.nets.set_output_range(y.min(axis=0), y.max(axis=0), self.step_margin)
         mse = self.trainer.mse(x, y)
         self.trainer.add_examples(x, y)
         # The mean of all examples kept so far, scored on this chunk: the constant guess to beat.

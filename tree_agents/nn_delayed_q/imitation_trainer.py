@@ -15,10 +15,10 @@ class ImitationTrainer:
     """
     Keeps the examples seen so far (the newest ``max_examples``) and fits the nets to them with Adam.
 
-    The loss of each net is taken on its tanh output, i.e. the target divided by the joint's largest
-    step, so that a knee and an ankle train at the same pace; errors are reported in radians squared.
+    The loss of each net is taken on its tanh output, i.e. the label mapped onto the tanh's range, so
+    that a knee and an ankle train at the same pace; errors are reported in radians squared.
 
-    :param nets: the nets to train; their ``max_step`` must already be set
+    :param nets: the nets to train; their output range (``set_output_range``) must already be set
     :param learning_rate: Adam's step size
     :param batch_size: examples per gradient step
     :param max_examples: how many of the newest examples to keep
@@ -104,11 +104,12 @@ class ImitationTrainer:
         if self.n_examples == 0:
             raise ValueError("train needs examples: call add_examples first")
         scale = th.as_tensor(self.nets.max_steps, dtype=th.float32)
+        offset = th.as_tensor(self.nets.offsets, dtype=th.float32)
         loss_value = float("nan")
         for _ in range(int(gradient_steps)):
             idx = self.rng.integers(0, self.n_examples, size=min(self.batch_size, self.n_examples))
             x = th.as_tensor(self._x[idx])
-            y = th.as_tensor(self._y[idx]) / scale
+            y = (th.as_tensor(self._y[idx]) - offset) / scale
             loss = th.mean((self.nets.forward_normalized(x) - y) ** 2)
             self.optimizer.zero_grad()
             loss.backward()

@@ -97,9 +97,12 @@ class JointNets(nn.Module):
             bound = 1.0 / np.sqrt(fan_in)
             self.weights.append(nn.Parameter(th.empty(n_joints, fan_in, fan_out).uniform_(-bound, bound)))
             self.biases.append(nn.Parameter(th.empty(n_joints, fan_out).uniform_(-bound, bound)))
-        # A buffer, not a parameter: it is fixed from the teacher, and it travels in the state_dict
-        # so that a loaded model scales its output exactly as the saved one did.
+        # Buffers, not parameters: fixed from the teacher, and they travel in the state_dict so that a
+        # loaded model scales its output exactly as the saved one did. The output is
+        # offset + max_step * tanh(...): offset 0 for the paper's steps, the middle of the teacher's
+        # range for nets that predict absolute targets (``net_output="target"``).
         self.register_buffer("max_step", th.ones(n_joints))
+        self.register_buffer("offset", th.zeros(n_joints))
 
     def set_max_steps(self, max_steps: np.ndarray) -> None:
         """
@@ -111,6 +114,24 @@ class JointNets(nn.Module):
         if max_steps.shape != (len(self.joint_names),) or not np.all(max_steps > 0):
             raise ValueError(f"max_steps must be {len(self.joint_names)} values > 0, got {max_steps}")
         self.max_step.copy_(th.as_tensor(max_steps, dtype=self.max_step.dtype))
+
+    def set_output_range(self, low: np.ndarray, high: np.ndarray, margin: float = 1.25) -> None:
+        """
+        Fit each net's output to the range of its labels, widened by ``margin`` so that the tanh need
+        not saturate to reach the extremes. A range symmetric about 0 keeps the offset at 0.
+
+        :param low: each joint's smallest label, shape (n_joints,)
+        :param high: each joint's largest label, shape (n_joints,)
+        :param margin: factor on the half-range, >= 1
+        """
+        low, high = np.asarray(low, dtype=np.float64), np.asarray(high, dtype=np.float64)
+        self.set_max_steps(np.maximum((high - low) / 2.0, 1e-6) * margin)
+        self.offset.copy_(th.as_tensor((high + low) / 2.0, dtype=self.offset.dtype))
+
+    @property
+    def offsets(self) -> np.ndarray:
+        """Each joint's output offset in radians, shape (n_joints,)."""
+        return self.offset.detach().double().numpy().copy()
 
     @property
     def max_steps(self) -> np.ndarray:
@@ -136,9 +157,9 @@ class JointNets(nn.Module):
     def forward(self, x: th.Tensor) -> th.Tensor:
         """
         :param x: inputs, shape (batch, n_inputs)
-        :return: every joint's change in radians for the step, shape (batch, n_joints)
+        :return: every joint's output in radians (its step, or its target), shape (batch, n_joints)
         """
-        return self.forward_normalized(x) * self.max_step
+        return self.forward_normalized(x) * self.max_step + self.offset
 
     @th.no_grad()
     def predict_steps(self, x: np.ndarray) -> np.ndarray:
@@ -155,4 +176,4 @@ class JointNets(nn.Module):
             if i > 0:
                 h = 1.0 / (1.0 + np.exp(-h))
             h = h @ w.detach().double().numpy() + b.detach().double().numpy()[:, None, :]
-        return np.tanh(h[..., 0]).T * self.max_steps
+        return np.tanh(h[..., 0]).T * self.max_steps + self.offsets

@@ -30,7 +30,7 @@ from stable_baselines3.common.utils import LinearSchedule, safe_mean
 from stable_baselines3.common.vec_env import VecEnv
 
 from humanoid_walk_env.metrics import WalkingMetricsCallback
-from tree_agents.nn_delayed_q.controller import FeatureReader, NetController
+from tree_agents.nn_delayed_q.controller import NET_OUTPUTS, FeatureReader, NetController
 from tree_agents.nn_delayed_q.delayed_q import (
     DelayedTransitions,
     encode_joint_actions,
@@ -95,6 +95,9 @@ class NNDelayedQ(BaseAlgorithm):
     :param hidden_sizes: the nets' sigmoid layers (the paper: (9, 3))
     :param phase_encoding: the nets' cycle-phase input, ``"linear"`` (the paper's t / cycle) or
         ``"sincos"`` (no jump at the cycle's wrap)
+    :param net_output: what a net learns, ``"step"`` (the paper's: the teacher's change per step) or
+        ``"target"`` (the teacher's target at a phase; the step is the difference between two phases,
+        so errors cannot pile up cycle after cycle)
     :param phase_bin_steps: control steps per cycle-phase bin of the Q-state (the paper: 10)
     :param lean_thresholds: torso pitch thresholds (rad) that add the lean to the Q-state, or None
         (the paper's state)
@@ -139,6 +142,7 @@ class NNDelayedQ(BaseAlgorithm):
         imitation_max_examples: int = 200_000,
         hidden_sizes: Sequence[int] = (9, 3),
         phase_encoding: str = "linear",
+        net_output: str = "step",
         phase_bin_steps: int = 10,
         lean_thresholds: Sequence[float] | None = None,
         teacher: Any = None,
@@ -182,6 +186,9 @@ class NNDelayedQ(BaseAlgorithm):
         except ValueError:
             raise ValueError(f"phase_encoding must be 'linear' or 'sincos', got {phase_encoding!r}") from None
         self.phase_encoding = phase_encoding
+        if net_output not in NET_OUTPUTS:
+            raise ValueError(f"net_output must be one of {NET_OUTPUTS}, got {net_output!r}")
+        self.net_output = net_output
         self.phase_bin_steps = _check_int("phase_bin_steps", phase_bin_steps, 1)
         self.lean_thresholds = None if lean_thresholds is None else tuple(float(t) for t in lean_thresholds)
         if scales is not None:
@@ -324,7 +331,9 @@ class NNDelayedQ(BaseAlgorithm):
         :param teacher: proposes the joints the nets do not drive; default: the model's teacher
         """
         teacher = self.teacher if teacher is None else teacher
-        return NetController(teacher, self.policy.nets, self.reader, self.joint_index)
+        return NetController(
+            teacher, self.policy.nets, self.reader, self.joint_index, self.net_output, self.cycle_steps
+        )
 
     def set_env(self, env: GymEnv, force_reset: bool = True) -> None:
         super().set_env(env, force_reset)
@@ -469,6 +478,7 @@ class NNDelayedQ(BaseAlgorithm):
             chunk_size=self.imitation_chunk_size,
             gradient_steps=self.imitation_gradient_steps,
             threshold=self.imitation_threshold,
+            net_output=self.net_output,
         )
         unit = np.full((self.env.num_envs, *self.action_space.shape), self.unit_action, dtype=np.int64)
         if self.coordinated:
