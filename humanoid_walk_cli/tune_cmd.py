@@ -217,9 +217,10 @@ def run_tune(args: argparse.Namespace) -> int:
     """Run ``tune``: join or create the study, work through it with ``-j`` processes, write the best.
 
     :param args: the parsed arguments
-    :return: the exit code: 0 with a best trial written, 1 if no trial completed, 130 if interrupted
+    :return: the exit code: 0 with a best trial written and the study done, 1 if no trial completed
+        or the study is unfinished, 130 if interrupted
     """
-    from humanoid_walk_cli.study_queue import counts, create_or_join, extend_queue
+    from humanoid_walk_cli.study_queue import UNFINISHED, counts, create_or_join, extend_queue
     from humanoid_walk_cli.tune_best import write_best
 
     plan = plan_from_args(args)
@@ -251,4 +252,8 @@ def run_tune(args: argparse.Namespace) -> int:
         print(f"tune: no trial completed ({tally})")
         return 1
     print(f"tune: {tally}; best trial {best.number}: {best.value:.3f} m/s; hyperparameters -> {plan.output}")
+    if study.get_trials(deepcopy=False, states=UNFINISHED):
+        # A worker process died before the study was done (its trials go stale and are rerun).
+        print("tune: the study is not finished (a worker stopped early); run the command again to finish it")
+        return 1
     return 0
