@@ -79,6 +79,7 @@ class HandCodedGait:
             raise ValueError(f"cycle_steps must be an integer >= 2 control steps, got {cycle_steps!r}")
         self.cycle_steps = int(cycle_steps)
         self.pattern = pattern if pattern is not None else GaitPattern()
+        self._gait = self.pattern.bind(self.joints.joint_names, self.joints.joint_lower, self.joints.joint_upper)
         self.balance_feedback = bool(balance_feedback)
         self.gains = gains if gains is not None else BalanceGains()
         names = self.joints.joint_names
@@ -98,7 +99,7 @@ class HandCodedGait:
 
         :param phase: fraction of the cycle (taken modulo 1)
         """
-        return self.pattern.targets(phase, self.joints.joint_names, self.joints.joint_lower, self.joints.joint_upper)
+        return self._gait.targets(phase)
 
     def propose(self, observation: np.ndarray, phase: float) -> np.ndarray:
         """The open-loop target change from ``phase`` to the next control step (radians per joint): the
@@ -138,7 +139,8 @@ class HandCodedGait:
         if episode_start is not None:
             counter[np.asarray(episode_start, dtype=bool).reshape(n)] = 0
         phase = (counter % self.cycle_steps) / self.cycle_steps
-        targets = self.targets_at(phase)
+        # One env (the common case) takes the pattern's scalar path, twice as fast as the batch one.
+        targets = self.targets_at(float(phase[0]))[None] if n == 1 else self.targets_at(phase)
         if self.balance_feedback:
             targets = targets + self.feedback(batch, phase)
         actions = self.joints.to_action(targets)

@@ -15,6 +15,7 @@ The left leg runs half a cycle behind the right. Joints the pattern does not dri
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -57,21 +58,16 @@ class GaitPattern:
         :param joint_upper: upper joint limits, radians
         :return: radians, shape ``phase.shape + (n_joints,)``, clipped into the joint ranges
         """
-        phase = np.asarray(phase, dtype=np.float64)
-        index = {name: i for i, name in enumerate(joint_names)}
-        out = np.zeros((*phase.shape, len(joint_names)))
-        for side, lag in _SIDES:
-            phi = 2.0 * np.pi * (phase - lag)
-            hip = self.hip_offset + self.hip_amplitude * np.sin(phi)
-            knee = self.knee_offset - self.knee_amplitude * np.maximum(0.0, -np.cos(phi))
-            ankle = knee - hip + self.toe_push * np.maximum(0.0, np.sin(phi))
-            for joint, value in (("hip_y", hip), ("knee", knee), ("ankle_y", ankle)):
-                if f"{side}_{joint}" in index:  # models without ankles simply skip them
-                    out[..., index[f"{side}_{joint}"]] = value
-            if self.arm_swing and f"{side}_shoulder1" in index:
-                # Against the legs: the arm goes forward while the same side's leg goes back.
-                out[..., index[f"{side}_shoulder1"]] = -self.arm_swing * np.sin(phi)
-        return np.clip(out, joint_lower, joint_upper)
+        return self.bind(joint_names, joint_lower, joint_upper).targets(phase)
+
+    def bind(self, joint_names: Sequence[str], joint_lower: np.ndarray, joint_upper: np.ndarray) -> BoundGait:
+        """The pattern for one body, its joint lookups done once (for the per-step path).
+
+        :param joint_names: the env's joint names in action order
+        :param joint_lower: lower joint limits, radians
+        :param joint_upper: upper joint limits, radians
+        """
+        return BoundGait(self, joint_names, joint_lower, joint_upper)
 
     def key_postures(
         self,
@@ -97,3 +93,76 @@ class GaitPattern:
             stance = np.clip(np.zeros(len(joint_names)), joint_lower, joint_upper)
             frames = np.vstack((frames, stance))
         return frames
+
+
+class BoundGait:
+    """A :class:`GaitPattern` bound to one body's joints.
+
+    :param pattern: the pattern's parameters
+    :param joint_names: the env's joint names in action order; legs are found by name
+    :param joint_lower: lower joint limits, radians
+    :param joint_upper: upper joint limits, radians
+    """
+
+    def __init__(
+        self, pattern: GaitPattern, joint_names: Sequence[str], joint_lower: np.ndarray, joint_upper: np.ndarray
+    ) -> None:
+        self.pattern = pattern
+        self.joint_lower = np.asarray(joint_lower, dtype=np.float64)
+        self.joint_upper = np.asarray(joint_upper, dtype=np.float64)
+        self.neutral = np.clip(np.zeros(len(joint_names)), self.joint_lower, self.joint_upper)
+        self._lags = np.array([lag for _, lag in _SIDES])
+        names = list(joint_names)
+        # Per driven joint: (columns in the action vector, which sides have it); models without
+        # ankles or arms simply lack those columns.
+        self._columns: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        for joint in ("hip_y", "knee", "ankle_y", "shoulder1"):
+            sides = [k for k, (side, _) in enumerate(_SIDES) if f"{side}_{joint}" in names]
+            cols = [names.index(f"{_SIDES[k][0]}_{joint}") for k in sides]
+            self._columns[joint] = (np.array(cols, dtype=np.int64), np.array(sides, dtype=np.int64))
+        # The same as plain (side, column) pairs for the scalar path, where numpy's per-call overhead
+        # on 17 numbers costs more than the arithmetic.
+        self._pairs = {
+            joint: list(zip(sides.tolist(), cols.tolist())) for joint, (cols, sides) in self._columns.items()
+        }
+
+    def targets(self, phase: float | np.ndarray) -> np.ndarray:
+        """Joint targets at cycle ``phase``: radians, shape ``phase.shape + (n_joints,)``, in range.
+
+        :param phase: a phase or an array of phases (fraction of a cycle)
+        """
+        if np.ndim(phase) == 0:
+            return self._targets_at(float(phase))
+        p = self.pattern
+        phase = np.asarray(phase, dtype=np.float64)
+        phi = 2.0 * np.pi * (phase[..., None] - self._lags)  # (..., side)
+        sin, cos = np.sin(phi), np.cos(phi)
+        hip = p.hip_offset + p.hip_amplitude * sin
+        knee = p.knee_offset - p.knee_amplitude * np.maximum(0.0, -cos)
+        values = {"hip_y": hip, "knee": knee, "ankle_y": knee - hip + p.toe_push * np.maximum(0.0, sin)}
+        if p.arm_swing:
+            # Against the legs: the arm goes forward while the same side's leg goes back.
+            values["shoulder1"] = -p.arm_swing * sin
+        out = np.empty((*phase.shape, len(self.neutral)))
+        out[...] = self.neutral
+        for joint, value in values.items():
+            cols, sides = self._columns[joint]
+            out[..., cols] = value[..., sides]
+        return np.clip(out, self.joint_lower, self.joint_upper, out=out)
+
+    def _targets_at(self, phase: float) -> np.ndarray:
+        p = self.pattern
+        out = self.neutral.copy()
+        for k, lag in enumerate(self._lags.tolist()):
+            phi = 2.0 * math.pi * (phase - lag)
+            sin, cos = math.sin(phi), math.cos(phi)
+            hip = p.hip_offset + p.hip_amplitude * sin
+            knee = p.knee_offset - p.knee_amplitude * max(0.0, -cos)
+            values = {"hip_y": hip, "knee": knee, "ankle_y": knee - hip + p.toe_push * max(0.0, sin)}
+            if p.arm_swing:
+                values["shoulder1"] = -p.arm_swing * sin
+            for joint, value in values.items():
+                for side, col in self._pairs[joint]:
+                    if side == k:
+                        out[col] = value
+        return np.clip(out, self.joint_lower, self.joint_upper, out=out)
