@@ -11,7 +11,7 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.evaluation import evaluate_policy
 
 import humanoid_walk_env
-from baselines import HandCodedGait, RandomAgent, sb3
+from baselines import BalanceGains, HandCodedGait, RandomAgent, sb3
 from humanoid_walk_env.wrappers import PostureActions, ScaledControllerActions
 
 
@@ -145,3 +145,20 @@ def test_sb3_factory_refuses_unknown_names(tmp_path):
         sb3.load_hyperparams("dqn", "HumanoidWalk-v0", bad)
     with pytest.raises(ValueError, match="env_wrapper"):
         sb3.wrapper_class([{"humanoid_walk_env.wrappers.NoSuchWrapper": {}}])
+
+
+def test_balance_feedback_moves_the_swing_hip_forward_and_the_stance_hip_against_the_lean():
+    env = gym.make("HumanoidWalk-v0")
+    names, obs_names = env.unwrapped.joint_names, env.unwrapped.observation_names
+    gains = BalanceGains(c_d=0.5, c_v=0.2, k_torso=0.5, kd_torso=0.0)
+    closed, open_loop = HandCodedGait(env, balance_feedback=True, gains=gains), HandCodedGait(env)
+    obs = np.zeros(len(obs_names), dtype=np.float32)
+    obs[obs_names.index("head_forward")] = 0.2  # the body is ahead of the feet
+    obs[obs_names.index("torso_pitch")] = -0.1  # and leans back
+    state = np.array([30])  # phase 0.5: the right leg swings (its knee bends), the left one stands
+    to_rad = env.unwrapped.action_to_target
+    change = to_rad(closed.predict(obs, state=state)[0]) - to_rad(open_loop.predict(obs, state=state)[0])
+    assert change[names.index("right_hip_y")] == pytest.approx(-0.5 * 0.2, abs=1e-5)  # reach further forward
+    assert change[names.index("left_hip_y")] == pytest.approx(0.5 * -0.1, abs=1e-5)  # flex to bring the torso up
+    assert np.count_nonzero(np.abs(change) > 1e-6) == 2
+    env.close()
