@@ -8,16 +8,16 @@ The trial's algorithm arguments and env wrapper go into its user attributes (``h
 from __future__ import annotations
 
 import copy
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import optuna
 
 from humanoid_walk_cli.parsing import UsageError
-from humanoid_walk_cli.train import DEFAULT_TIMESTEPS, PreparedRun, TrainConfig, build_venv, evaluate, prepare
+from humanoid_walk_cli.train import DEFAULT_TIMESTEPS, PreparedRun, TrainConfig, build_venv, prepare
 from humanoid_walk_cli.tune_pruning import TrialEvalCallback
 from humanoid_walk_cli.tune_spaces import search_space
+from humanoid_walk_env.metrics import run_policy
 
 #: Sampled keys that are arguments of the env wrapper rather than of the algorithm, per algo:
 #: NNDelayedQ takes its scale set from the ScaledControllerActions wrapper it runs in.
@@ -133,6 +133,29 @@ def with_wrapper_kwargs(env_wrapper: Any, kwargs: dict[str, Any]) -> list[Any]:
     return items
 
 
+def greedy_velocity(run: PreparedRun, model: Any, eval_steps: int, seed: int) -> float:
+    """Forward velocity (m/s) of a greedy run on a fresh env, in the middle of training.
+
+    The model is pointed at the fresh env while it runs (NNDelayedQ then installs its nets as that
+    env's controller, as ``train.evaluate`` does after training) and back at its training env after,
+    without a reset (``force_reset=False``), so that training goes on where it was.
+
+    :param run: the trial's run
+    :param model: the agent being trained
+    :param eval_steps: control steps of the greedy run
+    :param seed: seed of the fresh env (the same at every evaluation, so they compare)
+    """
+    training_env = model.get_env()
+    venv = build_venv(run, 1, seed, monitor=False)
+    try:
+        model.set_env(venv, force_reset=False)
+        metrics = run_policy(model, venv, eval_steps, None, deterministic=True, seed=seed)
+        return float(metrics.summary().forward_velocity)
+    finally:
+        model.set_env(training_env, force_reset=False)
+        venv.close()
+
+
 def objective(config: TuneConfig, trial: optuna.Trial) -> float:
     """Train and score one trial; raises ``optuna.TrialPruned`` when the pruner stops it.
 
@@ -154,8 +177,7 @@ def objective(config: TuneConfig, trial: optuna.Trial) -> float:
             raise UsageError(f"--algo: {config.algo} does not learn; there is nothing to tune")
 
         def score(model: Any) -> float:
-            result = evaluate(run, model)
-            return math.nan if result is None else float(result["forward_velocity"])
+            return greedy_velocity(run, model, config.eval_steps, config.seed + 10_000)
 
         eval_every = max(1, budget // config.n_evaluations)
         callback = TrialEvalCallback(trial, score, eval_every, config.n_evaluations, config.verbose)

@@ -213,7 +213,8 @@ def test_a_trial_that_raises_fails_alone_and_the_worker_goes_on(tmp_path: pathli
     liveness = Liveness(heartbeat_seconds=1, grace_seconds=3)
     handle = StudyHandle(open_storage(f"sqlite:///{tmp_path / 's.db'}", liveness), "raises", liveness)
     create_or_join(handle, {"command": "tune"}, lambda study: _queue(study, 2))
-    config = TuneConfig("tree-q", "HumanoidWalk-v0", n_timesteps=20, n_evaluations=1, eval_steps=20)
+    # Two evaluations: training must go on in its own env after the one in the middle.
+    config = TuneConfig("tree-q", "HumanoidWalk-v0", n_timesteps=20, n_evaluations=2, eval_steps=20)
 
     def first_one_breaks(trial: optuna.Trial) -> float:
         if trial.number == 0:
@@ -223,7 +224,7 @@ def test_a_trial_that_raises_fails_alone_and_the_worker_goes_on(tmp_path: pathli
     assert work(handle, first_one_breaks) == [0, 1]
     first, second = handle.load().trials
     assert first.state == TrialState.FAIL and first.user_attrs["error"] == "RuntimeError: the simulator exploded"
-    assert second.state == TrialState.COMPLETE and not [t for t in handle.load().trials if t.number > 1]
+    assert second.state == TrialState.COMPLETE and list(second.intermediate_values) == [10, 20]
 
 
 # --------------------------------------------------------------------------- compare over a study
