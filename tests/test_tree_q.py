@@ -80,9 +80,9 @@ def test_learns_cartpole_clearly_better_than_random() -> None:
 def test_bootstraps_on_truncation_not_on_termination(n_step: int) -> None:
     gamma, kw = 0.9, dict(learning_rate=0.05, exploration_initial_eps=0.0, exploration_final_eps=0.0)
     truncated = PartitionTreeQ("TreeQPolicy", TimeLimit(_Countdown(3, False), 3), gamma=gamma, n_step=n_step, **kw)
-    truncated.learn(4000)
+    truncated.learn(2000)
     terminated = PartitionTreeQ("TreeQPolicy", _Countdown(3, True), gamma=gamma, n_step=n_step, **kw)
-    terminated.learn(4000)
+    terminated.learn(2000)
     assert truncated.table is not None and terminated.table is not None
     # Cut by a time limit, the state's future goes on: Q -> 1 / (1 - gamma).
     assert truncated.table.q[0, 0] == pytest.approx(1 / (1 - gamma), rel=0.05)
