@@ -86,6 +86,8 @@ def main() -> None:
             else:
                 metrics = run_policy(agent, env, args.control_steps, interval_seconds=5.0, seed=args.seed)
             eval_env = wrap(Monitor(gym.make(env_id, balance_assist=True)))
+            if learns:
+                agent.set_env(eval_env)  # NNDelayedQ installs its nets as the fresh env's controller
             reward, _ = evaluate_policy(agent, eval_env, n_eval_episodes=1, deterministic=True)
             greedy = run_policy(agent, eval_env, 1000, seed=args.seed + 1).summary()
             curve = metrics.intervals

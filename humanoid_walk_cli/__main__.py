@@ -7,8 +7,10 @@ from __future__ import annotations
 
 import argparse
 import shlex
+import signal
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 from humanoid_walk_cli.algos import ALGOS
 from humanoid_walk_cli.compare_queue import add_queue_arguments
@@ -128,6 +130,8 @@ def _train(args: argparse.Namespace) -> int:
 
     # The nets are tiny: a second thread only contends with the simulator for the shared cores.
     torch.set_num_threads(1)
+    # A background job (nohup ... &) ignores SIGINT: let `kill <pid>` save the model as Ctrl-C does.
+    signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
 
     def started() -> None:
         # Flushed at once: a wrapper script (or the tests) waits for this line to know training runs.
@@ -156,6 +160,10 @@ def _train(args: argparse.Namespace) -> int:
         )
     print(f"train: saved {summary.model_path or run.run_dir}")
     return 0
+
+
+def _raise_keyboard_interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
 
 
 def _enjoy(args: argparse.Namespace) -> int:

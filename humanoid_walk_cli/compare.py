@@ -142,6 +142,8 @@ def compare(config: CompareConfig) -> int:
     """
     runs = runs_of(config)
     _check_envs(runs)
+    # A background job (nohup ... &) ignores SIGINT: let `kill <pid>` stop it as gracefully as Ctrl-C.
+    previous_term = signal.signal(signal.SIGTERM, _interrupt)
     out = pathlib.Path(config.out)
     out.mkdir(parents=True, exist_ok=True)
     ctx = mp.get_context("spawn")  # a fresh interpreter per worker: no forked PyBullet or torch state
@@ -180,6 +182,7 @@ def compare(config: CompareConfig) -> int:
         pool.shutdown(wait=not interrupted, cancel_futures=True)
         _drain(queue, bar)
         bar.close()
+        signal.signal(signal.SIGTERM, previous_term)
     if interrupted:
         saved = [s.model_path for s in summaries if s.interrupted and s.model_path]
         for path in saved:
@@ -191,6 +194,10 @@ def compare(config: CompareConfig) -> int:
     for failure in failures:
         tqdm.write(failure)
     return 1 if failures else 0
+
+
+def _interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
 
 
 def _drain(queue: Any, bar: tqdm) -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pathlib
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 import matplotlib
 
@@ -67,13 +68,12 @@ def plot_forward_velocity(
                 color="grey",
                 linestyle="--",
                 linewidth=1,
-                label=f"paper: tree plateau {PAPER_TREE_PLATEAU[env_id]} units/s",
+                label="the paper's tree-agent plateau (1.26 units/s high friction, 1.24 low)",
             )
         ax.axhline(0.0, color="black", linewidth=0.5)
         ax.set_title(f"{env_id} ({PAPER_FIGURE.get(env_id, 'this project')})")
         ax.set_xlabel("simulated time per env (s)")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="best")
     axes[0][0].set_ylabel("forward velocity per interval (m/s)")
     # The axes follow the mean curves: with 2-3 seeds the t-intervals can be far wider, and would
     # squash every curve into a flat line; they are clipped at the frame instead.
@@ -83,7 +83,13 @@ def plot_forward_velocity(
         "Forward velocity while learning: mean and 95% interval over seeds" + (f"\n{subtitle}" if subtitle else ""),
         fontsize=10,
     )
-    fig.tight_layout()
+    # One legend under the panels (every panel has the same agents), so that no curve is hidden.
+    handles: dict[str, Any] = {}
+    for ax in axes[0]:
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(label, handle)
+    fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=4, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0.0, 0.09, 1.0, 1.0))
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -316,6 +316,10 @@ def evaluate(
 
     seed = None if run.config.seed is None else run.config.seed + 10_000
     venv = ProgressVecEnv(build_venv(run, 1, seed, monitor=False), report, should_stop)
+    if run.spec.learner:
+        # A learner may equip its env with what it learned (NNDelayedQ installs its nets as the
+        # wrapper's controller): without this the fresh env would run the teacher instead.
+        agent.set_env(venv)
     try:
         metrics = run_policy(agent, venv, run.config.eval_steps, None, run.config.interval_seconds, True, seed)
     except (KeyboardInterrupt, StopRequested):

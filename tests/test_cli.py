@@ -10,6 +10,7 @@ import pathlib
 import signal
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -19,6 +20,12 @@ from humanoid_walk_cli.stats import mean_ci
 
 CLI = str(pathlib.Path(sys.executable).parent / "humanoid-walk")
 ENVS = ("HumanoidWalk-v0", "HumanoidWalkSlippery-v0")
+
+
+def default_sigint() -> None:
+    """In the child before exec: a shell's background job (``nohup pytest &``) ignores SIGINT, and so
+    would the CLI it starts; a terminal's Ctrl-C reaches a process that has the default handler."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def run_cli(*args: str, cwd: pathlib.Path) -> subprocess.CompletedProcess[str]:
@@ -71,10 +78,11 @@ def test_train_then_enjoy_a_saved_model_with_video(tmp_path: pathlib.Path) -> No
     assert video.stat().st_size > 1000
 
 
-def test_ctrl_c_keeps_the_model_and_says_where(tmp_path: pathlib.Path) -> None:
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "kill"])
+def test_ctrl_c_or_kill_keeps_the_model_and_says_where(tmp_path: pathlib.Path, sig: signal.Signals) -> None:
     process = subprocess.Popen(
         [CLI, "train", "--algo", "tree-q", "-n", "1000000", "-f", "logs"],
-        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint,
     )  # fmt: skip
     assert process.stdout is not None
     # This line comes once the agent is built and training starts (PyBullet prints lines of its own).
@@ -82,13 +90,41 @@ def test_ctrl_c_keeps_the_model_and_says_where(tmp_path: pathlib.Path) -> None:
     while not line.startswith("train: training tree-q"):
         line = process.stdout.readline()
         assert line, "the train command ended before training started"
-    process.send_signal(signal.SIGINT)
+    process.send_signal(sig)
     stdout, stderr = process.communicate(timeout=300)
     model = tmp_path / "logs" / "tree-q" / "HumanoidWalk-v0_1" / "HumanoidWalk-v0.zip"
     assert process.returncode == 130, stderr[-3000:]
     assert "Traceback" not in stderr
     assert model.exists()
     assert "last checkpoint" in stdout and "HumanoidWalk-v0.zip" in stdout
+
+
+@pytest.mark.parametrize("how", ["ctrl-c to the process group", "kill (SIGTERM) to the parent"])
+def test_ctrl_c_or_kill_in_compare_keeps_each_running_model(tmp_path: pathlib.Path, how: str) -> None:
+    out = tmp_path / "cmp"
+    # A session of its own: Ctrl-C in a terminal reaches the whole process group, workers included.
+    process = subprocess.Popen(
+        [CLI, "compare", "--algos", "tree-q", "--envs", "HumanoidWalk-v0", "--seeds", "2", "-n", "1000000",
+         "-j", "2", "-o", str(out)],
+        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+        preexec_fn=default_sigint,
+    )  # fmt: skip
+    configs = [out / "logs" / "tree-q" / f"HumanoidWalk-v0_{k}" / "HumanoidWalk-v0" / "config.yml" for k in (1, 2)]
+    # A run writes its config once its worker is up (and ignoring SIGINT); wait for both, or for an early end.
+    while not all(c.exists() for c in configs):
+        assert process.poll() is None, process.communicate()
+        time.sleep(0.2)
+    if how.startswith("ctrl-c"):
+        os.killpg(process.pid, signal.SIGINT)
+    else:
+        process.send_signal(signal.SIGTERM)
+    stdout, stderr = process.communicate(timeout=300)
+    assert process.returncode == 130, stderr[-3000:]
+    assert "Traceback" not in stderr
+    for k in (1, 2):
+        model = out / "logs" / "tree-q" / f"HumanoidWalk-v0_{k}" / "HumanoidWalk-v0.zip"
+        assert model.exists()
+        assert f"last checkpoint kept at {model}" in stdout
 
 
 # --------------------------------------------------------------------------- bad input
