@@ -219,6 +219,8 @@ def test_target_nets_cannot_drift_over_a_cycle():
         imitation_chunk_size=400,
         walking_metrics=False,
     )
+    # The phase alone: with the joint angles the nets would copy the measured pose.
+    assert model.reader.n_inputs == 2
     model.learn(900, imitation_fraction=1.0)
     assert model.imitation_history[-1][2].max() < 1.0  # better than the mean target already
     # Each step is f(next phase) - f(phase): over a whole cycle they telescope to zero, so the

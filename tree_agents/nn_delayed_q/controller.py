@@ -20,16 +20,27 @@ class FeatureReader:
         indices read here come before it)
     :param joints: the controlled joints, whose ``<joint>_pos`` entries are read
     :param phase_encoding: ``"linear"`` or ``"sincos"``
+    :param joint_angles: include the foot contacts and the joints' angles (the paper's inputs), else
+        the phase alone. Nets that predict targets go without: a joint's measured angle is nearly its
+        last target, so they would learn to copy it and the difference between two phases' outputs
+        would vanish; and inputs that change during a cycle break the telescoping of its steps.
     """
 
-    def __init__(self, observation_names: Sequence[str], joints: Sequence[str], phase_encoding: str) -> None:
+    def __init__(
+        self,
+        observation_names: Sequence[str],
+        joints: Sequence[str],
+        phase_encoding: str,
+        joint_angles: bool = True,
+    ) -> None:
         names = list(observation_names)
         wanted = ["left_foot_contact", "right_foot_contact", *(f"{j}_pos" for j in joints)]
         missing = [n for n in wanted if n not in names]
         if missing:
             raise ValueError(f"observation_names lacks {missing}")
         self.phase_encoding = phase_encoding
-        self.n_inputs = n_phase_features(phase_encoding) + 2 + len(joints)
+        self.joint_angles = bool(joint_angles)
+        self.n_inputs = n_phase_features(phase_encoding) + (2 + len(joints) if self.joint_angles else 0)
         self._left, self._right = names.index(wanted[0]), names.index(wanted[1])
         self._pos = np.array([names.index(n) for n in wanted[2:]], dtype=np.int64)
 
@@ -41,7 +52,8 @@ class FeatureReader:
         """
         obs = np.atleast_2d(np.asarray(observation))
         phase = np.broadcast_to(np.asarray(phase, dtype=np.float64).reshape(-1), (len(obs),))
-        return net_features(phase, obs[:, self._left], obs[:, self._right], obs[:, self._pos], self.phase_encoding)
+        x = net_features(phase, obs[:, self._left], obs[:, self._right], obs[:, self._pos], self.phase_encoding)
+        return x if self.joint_angles else x[:, : n_phase_features(self.phase_encoding)]
 
 
 NET_OUTPUTS = ("step", "target")

@@ -96,8 +96,8 @@ class NNDelayedQ(BaseAlgorithm):
     :param phase_encoding: the nets' cycle-phase input, ``"linear"`` (the paper's t / cycle) or
         ``"sincos"`` (no jump at the cycle's wrap)
     :param net_output: what a net learns, ``"step"`` (the paper's: the teacher's change per step) or
-        ``"target"`` (the teacher's target at a phase; the step is the difference between two phases,
-        so errors cannot pile up cycle after cycle)
+        ``"target"`` (the teacher's target at a phase, from the phase alone; the step is the
+        difference between two phases, so errors cannot pile up cycle after cycle)
     :param phase_bin_steps: control steps per cycle-phase bin of the Q-state (the paper: 10)
     :param lean_thresholds: torso pitch thresholds (rad) that add the lean to the Q-state, or None
         (the paper's state)
@@ -274,7 +274,9 @@ class NNDelayedQ(BaseAlgorithm):
         self._setup_lr_schedule()
         self.set_random_seed(self.seed)
         self._rng = np.random.default_rng(self.seed)
-        self.reader = FeatureReader(self.observation_names, self.joint_names, self.phase_encoding)
+        self.reader = FeatureReader(
+            self.observation_names, self.joint_names, self.phase_encoding, joint_angles=self.net_output == "step"
+        )
         self.policy = self.policy_class(  # type: ignore[assignment]
             self.observation_space,
             self.action_space,
