@@ -7,6 +7,8 @@
 #   phase_encoding: sincos          (the nets see sin/cos of the phase: no jump at the cycle's wrap)
 #   coordinated: true               (under env_wrapper: one Q over the 3^6 joint scale choices)
 #   lean_thresholds: [-0.1, 0.1]    (the torso's pitch in the Q-state)
+#   net_output: target              (nets give the gait's target at a phase, from the phase alone; the
+#                                    step is a difference of two phases, so the targets cannot drift)
 # The balance aid is on, as for the other agents of the comparison: without it the gait itself falls
 # within about a second, and so does everything that imitates it.
 HumanoidWalk-v0: &humanoid
@@ -31,6 +33,7 @@ HumanoidWalk-v0: &humanoid
   imitation_gradient_steps: 200
   hidden_sizes: [9, 3]
   phase_encoding: 'linear'
+  net_output: 'step'
   phase_bin_steps: 10
 
 HumanoidWalkSlippery-v0:
