@@ -162,7 +162,7 @@ def decision_interval(venv: VecEnv) -> int:
 
     :param venv: the VecEnv
     """
-    try:
-        return int(venv.get_attr("decision_interval", indices=[0])[0])
-    except AttributeError:
+    # has_attr first: a missing attribute inside a SubprocVecEnv worker kills the worker.
+    if not venv.has_attr("decision_interval"):
         return 1
+    return int(venv.get_attr("decision_interval", indices=[0])[0])

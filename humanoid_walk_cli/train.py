@@ -150,7 +150,7 @@ def planned_control_steps(run: PreparedRun) -> int:
     :param run: the prepared run
     """
     interval = _wrapper_interval(run.settings.env_wrapper)
-    return _budget(run, interval) * interval + run.config.eval_steps
+    return _budget(run, interval) * interval + run.config.eval_steps * int(run.settings.n_envs or 1)
 
 
 def _wrapper_interval(env_wrapper: Any) -> int:
@@ -304,7 +304,8 @@ def evaluate(
     report: Callable[[int], Any] | None = None,
     should_stop: Callable[[], bool] | None = None,
 ) -> dict[str, float] | None:
-    """Deterministic evaluation on a fresh env with its own seed; None if it was interrupted.
+    """Deterministic evaluation on fresh envs with their own seeds (``eval_steps`` control steps each);
+    None if it was interrupted.
 
     :param run: the prepared run
     :param agent: the trained agent
@@ -315,7 +316,9 @@ def evaluate(
     from humanoid_walk_env.metrics import run_policy
 
     seed = None if run.config.seed is None else run.config.seed + 10_000
-    venv = ProgressVecEnv(build_venv(run, 1, seed, monitor=False), report, should_stop)
+    # As many envs as in training: SB3's set_env refuses any other number.
+    n_envs = int(run.settings.n_envs or 1)
+    venv = ProgressVecEnv(build_venv(run, n_envs, seed, monitor=False), report, should_stop)
     if run.spec.learner:
         # A learner may equip its env with what it learned (NNDelayedQ installs its nets as the
         # wrapper's controller): without this the fresh env would run the teacher instead.

@@ -64,17 +64,39 @@ def test_tiny_compare_writes_every_file_with_every_agent(tmp_path: pathlib.Path)
 
 
 # --------------------------------------------------------------------------- train, enjoy
-def test_train_then_enjoy_a_saved_model_with_video(tmp_path: pathlib.Path) -> None:
+def test_train_then_enjoy_a_saved_model(tmp_path: pathlib.Path) -> None:
     trained = run_cli("train", "--algo", "tree-q", "-n", "120", "-f", "logs", "--eval-steps", "0", cwd=tmp_path)
     assert trained.returncode == 0, trained.stderr[-3000:]
     model = tmp_path / "logs" / "tree-q" / "HumanoidWalk-v0_1" / "HumanoidWalk-v0.zip"
     assert model.exists()
     assert str(model.relative_to(tmp_path)) in trained.stdout
-    video = tmp_path / "walk.mp4"
-    enjoyed = run_cli("enjoy", "--algo", "tree-q", "-f", "logs", "--episodes", "2", "--video", str(video), cwd=tmp_path)
+    enjoyed = run_cli("enjoy", "--algo", "tree-q", "-f", "logs", "--episodes", "2", cwd=tmp_path)
     assert enjoyed.returncode == 0, enjoyed.stderr[-3000:]
     lines = [line for line in enjoyed.stdout.splitlines() if line.startswith("episode ")]
     assert len(lines) == 2 and all("distance" in line and "m/s" in line for line in lines)
+
+
+@pytest.mark.parametrize("algo", ["hand-coded", "tree-q"])
+def test_train_on_two_subprocess_envs(tmp_path: pathlib.Path, algo: str) -> None:
+    result = run_cli(
+        "train", "--algo", algo, "--n-envs", "2", "--vec-env", "subproc", "-n", "100", "--eval-steps", "50",
+        "-f", "logs", cwd=tmp_path,
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr[-3000:]
+    run_dir = tmp_path / "logs" / algo / "HumanoidWalk-v0_1"
+    assert {p.name for p in run_dir.glob("*.monitor.csv")} == {"0.monitor.csv", "1.monitor.csv"}
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["evaluation"] is not None and summary["control_steps"] >= 100
+
+
+def test_enjoy_records_a_video_headless(tmp_path: pathlib.Path) -> None:
+    # The random actor falls within a few hundred steps: a short episode keeps the rendering cheap.
+    trained = run_cli("train", "--algo", "random", "-n", "50", "-f", "logs", "--eval-steps", "0", cwd=tmp_path)
+    assert trained.returncode == 0, trained.stderr[-3000:]
+    video = tmp_path / "videos" / "walk.mp4"
+    enjoyed = run_cli("enjoy", "--algo", "random", "-f", "logs", "--video", str(video), cwd=tmp_path)
+    assert enjoyed.returncode == 0, enjoyed.stderr[-3000:]
+    assert f"video of episode 0 written to {video}" in enjoyed.stdout
     assert video.stat().st_size > 1000
 
 
