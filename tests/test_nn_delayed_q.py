@@ -77,6 +77,7 @@ def test_imitation_error_ends_well_below_predicting_the_mean():
     assert np.all(first > 0.5), first
     assert np.all(last < 0.3), last
     assert np.all(last_mse < 1e-2)  # rad^2 per step: the steps are a few hundredths of a radian
+    assert [t for t, _, _ in model.imitation_history] == list(range(500, 3001, 500))
     # The budget ran out before the (strict) default threshold was met: phase 1 is over all the same.
     assert model.imitation_done and not model.imitation_converged
 
@@ -233,3 +234,11 @@ def test_target_nets_cannot_drift_over_a_cycle():
     # The paper's step nets carry no such guarantee: their cycle sum is their accumulated error.
     offsets = model.policy.nets.offsets
     assert np.any(np.abs(offsets) > 0.05)  # targets are not centred on 0, steps are
+
+
+def test_a_budget_below_one_chunk_still_trains_and_scales_the_nets():
+    model = NNDelayedQ("NNDelayedQPolicy", "HumanoidWalk-v0", seed=0, walking_metrics=False)
+    model.learn(400, imitation_fraction=0.5)  # 200 examples, chunks of 500
+    assert [t for t, _, _ in model.imitation_history] == [200]
+    assert np.all(model.policy.nets.max_steps < 0.5)  # set from the gait's steps, not left at 1 rad
+    assert model.num_timesteps == 400

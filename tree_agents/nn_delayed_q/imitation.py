@@ -79,6 +79,11 @@ class ImitationPhase:
         self._y: list[np.ndarray] = []
         self.converged = False
 
+    @property
+    def n_pending(self) -> int:
+        """Examples gathered and not yet scored and trained on."""
+        return sum(len(x) for x in self._x)
+
     def add(self, observations: np.ndarray, valid: np.ndarray) -> bool:
         """
         Record the examples of one VecEnv step, taken at ``observations`` (before the step).
@@ -92,7 +97,7 @@ class ImitationPhase:
         if len(obs):
             self._x.append(self.reader.features(obs, obs[:, -1]))
             self._y.append(teacher_labels(self.teacher, obs, self.joint_index, self.net_output))
-        return sum(len(x) for x in self._x) >= self.chunk_size
+        return self.n_pending >= self.chunk_size
 
     def finish_chunk(self) -> tuple[np.ndarray, np.ndarray]:
         """

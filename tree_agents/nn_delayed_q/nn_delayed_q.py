@@ -494,17 +494,25 @@ class NNDelayedQ(BaseAlgorithm):
             if not keep_going:
                 return False
             if chunk_full:
-                mse, relative = self._imitation.finish_chunk()
-                self.imitation_history.append((self.num_timesteps, mse, relative))
-                for name, value, rel in zip(self.joint_names, mse, relative):
-                    self.logger.record(f"imitation/{name}_mse", float(value))
-                    self.logger.record(f"imitation/{name}_relative_mse", float(rel))
-                self.logger.record("imitation/examples", trainer.n_examples)
-                self._dump_time_logs()
+                self._finish_chunk(trainer)
                 if self._imitation.converged:
                     self.imitation_converged = True
-                    break
+                    return True
+        # The budget ran out mid-chunk: train on what is left rather than waste it (with a budget
+        # below one chunk this is the only training, and it sets the nets' output range).
+        if self._imitation.n_pending > 0:
+            self._finish_chunk(trainer)
+            self.imitation_converged = self._imitation.converged
         return True
+
+    def _finish_chunk(self, trainer: ImitationTrainer) -> None:
+        mse, relative = self._imitation.finish_chunk()
+        self.imitation_history.append((self.num_timesteps, mse, relative))
+        for name, value, rel in zip(self.joint_names, mse, relative):
+            self.logger.record(f"imitation/{name}_mse", float(value))
+            self.logger.record(f"imitation/{name}_relative_mse", float(rel))
+        self.logger.record("imitation/examples", trainer.n_examples)
+        self._dump_time_logs()
 
     def _delayed_q_learning(self, total_timesteps: int, callback: BaseCallback, log_interval: int) -> None:
         assert self.env is not None and self.q_table is not None
