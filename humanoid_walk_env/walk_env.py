@@ -270,6 +270,9 @@ class HumanoidWalkEnv(gym.Env):
         q = np.clip(self._initial_q + self.np_random.uniform(-s, s, n), self.joint_lower, self.joint_upper)
         dq = self.np_random.uniform(-s, s, n)
         self.body.reset(q, dq)
+        # Contact points are cached from the last physics step, which may be the previous
+        # episode's: recompute them for the new pose so the first observation depends on the seed only.
+        self._sim.client.performCollisionDetection()
         if self.control == "position":
             self.body.set_position_targets(q)  # hold the start pose until the first action
         self._state = self.body.read()

@@ -307,3 +307,19 @@ def test_vec_env_step_rate_path_runs_with_monitor():
     for _ in range(5):
         vec.step(np.zeros((2, 17), dtype=np.float32))
     vec.close()
+
+
+def test_first_observation_after_reset_does_not_remember_the_last_episode():
+    """Contact points are cached from the last physics step: a reset must not report the previous
+    episode's foot contacts (seen once in training: right_foot_contact 1.0 where a fresh env had 0.0)."""
+    fresh = HumanoidWalkEnv(balance_assist=True).reset(seed=3)[0]
+    env = HumanoidWalkEnv(balance_assist=True)
+    rng = np.random.default_rng(0)
+    for _ in range(15):
+        obs, _ = env.reset(seed=3)
+        assert np.array_equal(obs, fresh)
+        for _ in range(int(rng.integers(5, 200))):
+            *_, terminated, _, _ = env.step(rng.uniform(-1, 1, 17).astype(np.float32))
+            if terminated:
+                break
+    env.close()
