@@ -248,8 +248,6 @@ def execute(
     model_path: str | None = None
     metrics: WalkingMetrics | None = None
     interrupted = False
-    if on_start is not None:
-        on_start()
     start = time.perf_counter()
     try:
         if spec.learner:
@@ -260,6 +258,9 @@ def execute(
                     CheckpointCallback(max(config.save_freq // n_envs, 1), str(run.run_dir), name_prefix="rl_model")
                 )
             try:
+                # Inside the try: a Ctrl-C right after the "training" notice still saves the model.
+                if on_start is not None:
+                    on_start()
                 agent.learn(total_timesteps=agent_steps, callback=callbacks, tb_log_name=tb_name)  # type: ignore[attr-defined]
             except (KeyboardInterrupt, StopRequested):
                 interrupted = True
@@ -270,6 +271,8 @@ def execute(
             per_env = max(1, math.ceil(agent_steps * interval / n_envs))
             log_dir = None if tb_root is None else _tb_run_dir(tb_root, tb_name)
             try:
+                if on_start is not None:
+                    on_start()
                 metrics = run_policy(agent, venv, per_env, log_dir, config.interval_seconds, True, config.seed)
             except (KeyboardInterrupt, StopRequested):
                 interrupted = True
