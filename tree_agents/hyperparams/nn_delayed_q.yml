@@ -3,7 +3,9 @@
 # (tree_agents.nn_delayed_q.make_env.wrap_for_nn_delayed_q): one agent step is one 60 Hz control step,
 # the paper's rate. n_timesteps covers both phases: imitation_fraction of it for imitating the gait
 # (less if the nets reach imitation_threshold first), the rest for the delayed Q-learner.
-# These are the paper's settings; the options past it are
+# These are the paper's settings but for the two measured fixes at the end (net_output: target and
+# phase_encoding: sincos: the nets alone then walk at 1.23 m/s where the paper's drift to 0.07, see the
+# README); `--hyperparams net_output:step phase_encoding:linear` gives the paper's agent. The options are
 #   phase_encoding: sincos          (the nets see sin/cos of the phase: no jump at the cycle's wrap)
 #   coordinated: true               (under env_wrapper: one Q over the 3^6 joint scale choices)
 #   lean_thresholds: [-0.1, 0.1]    (the torso's pitch in the Q-state)
@@ -32,8 +34,8 @@ HumanoidWalk-v0: &humanoid
   imitation_chunk_size: 500
   imitation_gradient_steps: 200
   hidden_sizes: [9, 3]
-  phase_encoding: 'linear'
-  net_output: 'step'
+  phase_encoding: 'sincos'
+  net_output: 'target'
   phase_bin_steps: 10
 
 HumanoidWalkSlippery-v0:
