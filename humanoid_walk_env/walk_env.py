@@ -221,6 +221,7 @@ class HumanoidWalkEnv(gym.Env):
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self.dt)}
 
         self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
+        self._action_shape = (n,)
         self.observation_space = spaces.Box(-np.inf, np.inf, (len(self.observation_names),), dtype=np.float32)
 
         self._initial_q = np.clip(np.zeros(n), self.joint_lower, self.joint_upper)
@@ -334,13 +335,14 @@ class HumanoidWalkEnv(gym.Env):
     # ------------------------------------------------------------------ internals
     def _checked_action(self, action) -> np.ndarray:
         a = np.asarray(action, dtype=np.float64)
-        if a.shape != self.action_space.shape:
-            raise ValueError(f"action must have shape {self.action_space.shape}, got {a.shape}")
+        if a.shape != self._action_shape:
+            raise ValueError(f"action must have shape {self._action_shape}, got {a.shape}")
         # One reduction on the hot path; the full check only when the sum is not finite (NaN, inf,
         # or an overflow of huge but finite values, which are clipped like any other).
         if not math.isfinite(a.sum()) and not np.isfinite(a).all():
             raise ValueError(f"action must be finite, got {a.tolist()}")
-        return np.clip(a, -1.0, 1.0)
+        # The ufuncs directly: np.clip's argument handling costs more than the clipping here.
+        return np.minimum(np.maximum(a, -1.0), 1.0)
 
     def _observation(self, s: BodyState) -> np.ndarray:
         n = self.body.n_joints
