@@ -262,8 +262,7 @@ def test_compare_workers_on_one_study_merge_into_one_table(tmp_path: pathlib.Pat
 # --------------------------------------------------------------------------- search spaces
 @pytest.mark.parametrize("algo", sorted(SEARCH_SPACES))
 def test_every_search_space_gives_arguments_its_agent_accepts(algo: str, tmp_path: pathlib.Path) -> None:
-    if algo not in ALGOS:
-        pytest.skip(f"{algo} is not in the command line's registry yet")
+    assert algo in ALGOS, f"a search space for {algo!r}, which the command line does not know"
     from humanoid_walk_cli.train import build_venv
 
     config = TuneConfig(algo, "HumanoidWalk-v0", n_timesteps=10, log_folder=str(tmp_path))
