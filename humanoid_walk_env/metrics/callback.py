@@ -88,5 +88,8 @@ class WalkingMetricsCallback(BaseCallback):
         return True
 
     def _on_training_end(self) -> None:
-        if self._own_writer is not None:
-            self._own_writer.flush()
+        # SB3 flushes its tensorboard writer only when the logger dumps; the records written after the
+        # last dump would wait in the writer's queue (and a reader would miss them) without this.
+        flush = getattr(self._writer, "flush", None)
+        if flush is not None:
+            flush()
