@@ -31,7 +31,7 @@ class BalanceGains:
     """
 
     # Measured (1,000 steps, seeds 0-1): with the aid these cost 0.5 m of the open loop's 22 m; without it
-    # neither these nor a grid of others kept the body up past about 50 steps (README, baselines).
+    # neither these nor a grid of others kept the body up past about 50 steps (docs/baselines.md).
     c_d: float = 0.5
     c_v: float = 0.2
     c_d_lateral: float = 0.3
