@@ -13,10 +13,10 @@ from collections.abc import Sequence
 from typing import Any
 
 from humanoid_walk_cli.algos import ALGOS
-from humanoid_walk_cli.compare_queue import add_queue_arguments
+from humanoid_walk_cli.compare.queue import add_queue_arguments
 from humanoid_walk_cli.envs import ENV_IDS, VEC_ENVS
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
-from humanoid_walk_cli.tune_cmd import add_tune_parser, run_tune
+from humanoid_walk_cli.tune.command import add_tune_parser, run_tune
 
 
 def _add_env_kwargs(parser: argparse.ArgumentParser) -> None:
@@ -188,7 +188,7 @@ def _enjoy(args: argparse.Namespace) -> int:
 
 
 def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
-    from humanoid_walk_cli.compare import QUICK, CompareConfig, compare
+    from humanoid_walk_cli.compare.run import QUICK, CompareConfig, compare
 
     base = CompareConfig(**QUICK, out="results/quick") if args.quick else CompareConfig()
     algos = args.algos or list(base.algos)
@@ -209,7 +209,7 @@ def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
     if config.control_steps < 1:
         raise UsageError(f"-n/--n-timesteps: must be >= 1 control step, got {config.control_steps}")
     if args.storage is not None:
-        from humanoid_walk_cli.compare_queue import compare_on_study
+        from humanoid_walk_cli.compare.queue import compare_on_study
 
         return compare_on_study(config, args.storage, args.study_name, args.heartbeat)
     code = compare(config)

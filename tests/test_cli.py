@@ -192,3 +192,18 @@ def test_mean_ci_matches_students_t_by_hand() -> None:
     assert mean == pytest.approx(2.0) and half == pytest.approx(4.303 / 3**0.5, rel=1e-4)
     _, single = mean_ci([5.0])
     assert single != single  # NaN: one seed has no interval
+
+
+def test_subpackages_keep_their_public_names():
+    """The tune/study/compare files moved into subpackages; their public entry points still import."""
+    import humanoid_walk_cli.compare as compare_pkg
+    from humanoid_walk_cli.compare import QUICK, CompareConfig, compare
+    from humanoid_walk_cli.compare.queue import add_queue_arguments, compare_on_study
+    from humanoid_walk_cli.tune.command import add_tune_parser, run_tune
+
+    assert callable(compare) and callable(add_queue_arguments) and callable(compare_on_study)
+    assert callable(add_tune_parser) and callable(run_tune)
+    assert QUICK["seeds"] >= 1
+    assert CompareConfig.__module__ == "humanoid_walk_cli.compare.run"
+    with pytest.raises(AttributeError, match="no attribute 'nope'"):
+        compare_pkg.nope  # noqa: B018

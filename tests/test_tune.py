@@ -23,10 +23,10 @@ from optuna.trial import TrialState
 
 from humanoid_walk_cli.__main__ import main
 from humanoid_walk_cli.algos import ALGOS
-from humanoid_walk_cli.study_queue import StudyHandle, claim, create_or_join, fail_stale, work
-from humanoid_walk_cli.study_storage import Liveness, open_storage
-from humanoid_walk_cli.tune_objective import HYPERPARAMS_ATTR, TuneConfig, objective
-from humanoid_walk_cli.tune_spaces import SEARCH_SPACES, search_space
+from humanoid_walk_cli.study.queue import StudyHandle, claim, create_or_join, fail_stale, work
+from humanoid_walk_cli.study.storage import Liveness, open_storage
+from humanoid_walk_cli.tune.objective import HYPERPARAMS_ATTR, TuneConfig, objective
+from humanoid_walk_cli.tune.spaces import SEARCH_SPACES, search_space
 
 # A trial: 40 decisions (200 control steps) of training, two greedy evaluations of 40 control steps.
 TINY = ["--algo", "tree-q", "-n", "40", "--n-evaluations", "2", "--eval-steps", "40", "--heartbeat", "1"]

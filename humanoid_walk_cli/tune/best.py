@@ -14,7 +14,7 @@ import yaml
 from optuna.trial import TrialState
 
 from humanoid_walk_cli.hyperparams import read_entry
-from humanoid_walk_cli.tune_objective import HYPERPARAMS_ATTR, WRAPPER_ATTR, TuneConfig
+from humanoid_walk_cli.tune.objective import HYPERPARAMS_ATTR, WRAPPER_ATTR, TuneConfig
 
 
 def best_trial(study: optuna.Study) -> optuna.trial.FrozenTrial | None:

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
-from humanoid_walk_cli.study_storage import STORAGE_FORMS, Liveness, open_storage
-from humanoid_walk_cli.tune_spaces import SEARCH_SPACES
+from humanoid_walk_cli.study.storage import STORAGE_FORMS, Liveness, open_storage
+from humanoid_walk_cli.tune.spaces import SEARCH_SPACES
 
 SAMPLERS = ("tpe", "random")
 PRUNERS = ("median", "none")
@@ -95,7 +95,7 @@ class TunePlan:
         # Optuna logs every trial at INFO; the command prints its own line per trial.
         optuna.logging.set_verbosity(optuna.logging.WARNING)
 
-        from humanoid_walk_cli.study_queue import StudyHandle
+        from humanoid_walk_cli.study.queue import StudyHandle
 
         sampler = (
             optuna.samplers.RandomSampler()
@@ -119,7 +119,7 @@ def plan_from_args(args: argparse.Namespace) -> TunePlan:
     :param args: the parsed ``tune`` arguments
     :raises UsageError: bad input, naming the argument
     """
-    from humanoid_walk_cli.tune_objective import TuneConfig
+    from humanoid_walk_cli.tune.objective import TuneConfig
 
     if args.n_trials < 1:
         raise UsageError(f"--n-trials: must be >= 1, got {args.n_trials}")
@@ -182,8 +182,8 @@ def _work(plan: TunePlan) -> list[int]:
     """
     import optuna
 
-    from humanoid_walk_cli.study_queue import work
-    from humanoid_walk_cli.tune_objective import objective
+    from humanoid_walk_cli.study.queue import work
+    from humanoid_walk_cli.tune.objective import objective
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     try:
@@ -220,8 +220,8 @@ def run_tune(args: argparse.Namespace) -> int:
     :return: the exit code: 0 with a best trial written and the study done, 1 if no trial completed
         or the study is unfinished, 130 if interrupted
     """
-    from humanoid_walk_cli.study_queue import UNFINISHED, counts, create_or_join, extend_queue
-    from humanoid_walk_cli.tune_best import write_best
+    from humanoid_walk_cli.study.queue import UNFINISHED, counts, create_or_join, extend_queue
+    from humanoid_walk_cli.tune.best import write_best
 
     plan = plan_from_args(args)
     handle = plan.handle()

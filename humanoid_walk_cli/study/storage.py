@@ -1,7 +1,7 @@
 """Turns a ``--storage`` argument into an Optuna storage that several processes (SQLite file, journal
 file) or several machines (any SQLAlchemy URL, e.g. PostgreSQL) can share, with stale-trial
 detection: Optuna's heartbeat on the SQL storages, a lease of our own on the journal file, which has
-no heartbeat (see ``study_queue``)."""
+no heartbeat (see ``study.queue``)."""
 
 from __future__ import annotations
 

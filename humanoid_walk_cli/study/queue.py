@@ -24,7 +24,7 @@ from optuna.exceptions import DuplicatedStudyError, UpdateFinishedTrialError
 from optuna.trial import TrialState
 
 from humanoid_walk_cli.parsing import UsageError
-from humanoid_walk_cli.study_storage import Liveness, has_heartbeat
+from humanoid_walk_cli.study.storage import Liveness, has_heartbeat
 
 #: Study user attribute: how many trials the study's creator queued (set once they all are).
 QUEUE_SIZE_KEY = "queue_size"
@@ -42,7 +42,7 @@ STALE_MESSAGE = "trial {number} was failed as stale by another worker meanwhile;
 class StudyHandle:
     """How a worker reaches its study.
 
-    :param storage: the storage (from ``study_storage.open_storage``)
+    :param storage: the storage (from ``study.storage.open_storage``)
     :param study_name: the study's name
     :param liveness: heartbeat and retry settings
     :param sampler: the sampler of this worker (None: Optuna's default, TPE)

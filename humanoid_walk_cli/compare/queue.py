@@ -1,8 +1,8 @@
 """``compare --storage URL --study-name NAME``: the comparison's runs spread over processes and machines
-through one Optuna study used as a work queue (``study_queue``). Each (env, algo, seed) run is a queued
+through one Optuna study used as a work queue (``study.queue``). Each (env, algo, seed) run is a queued
 trial; a worker runs it with ``train.execute`` and stores its summary and forward-velocity curve in
 the trial, so every machine, once the queue is empty, writes the same merged table and figure with
-``compare.write_outputs``, whichever machine ran which run."""
+``compare.run.write_outputs``, whichever machine ran which run."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import math
 import multiprocessing as mp
 from typing import Any
 
-from humanoid_walk_cli.study_storage import STORAGE_FORMS, Liveness, open_storage
+from humanoid_walk_cli.study.storage import STORAGE_FORMS, Liveness, open_storage
 
 RUN_ATTR = "run"
 SUMMARY_ATTR = "summary"
@@ -96,7 +96,7 @@ def _work(storage_url: str, study_name: str, liveness: Liveness) -> None:
     import optuna
     import torch
 
-    from humanoid_walk_cli.study_queue import StudyHandle, work
+    from humanoid_walk_cli.study.queue import StudyHandle, work
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     torch.set_num_threads(1)  # the processes are the parallelism
@@ -108,7 +108,7 @@ def _work(storage_url: str, study_name: str, liveness: Liveness) -> None:
 
 def merge(config: Any, study: Any) -> tuple[list[Any], list[str]]:
     """The runs' summaries from the study, their curves written back under ``<out>/logs`` where
-    ``compare.write_outputs`` reads them, and the runs that failed.
+    ``compare.run.write_outputs`` reads them, and the runs that failed.
 
     :param config: the comparison (``compare.CompareConfig``)
     :param study: its study
@@ -151,8 +151,8 @@ def compare_on_study(config: Any, storage_url: str, study_name: str | None, hear
     """
     import optuna
 
-    from humanoid_walk_cli.compare import _check_envs, runs_of, write_outputs
-    from humanoid_walk_cli.study_queue import UNFINISHED, StudyHandle, counts, create_or_join
+    from humanoid_walk_cli.compare.run import _check_envs, runs_of, write_outputs
+    from humanoid_walk_cli.study.queue import UNFINISHED, StudyHandle, counts, create_or_join
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     liveness = Liveness(heartbeat, 3 * heartbeat)
