@@ -8,8 +8,6 @@ from tree_agents.nn_delayed_q.delayed_q import (
     DelayedTransitions,
     decode_joint_actions,
     encode_joint_actions,
-    epsilon_greedy_actions,
-    greedy_actions,
     q_update,
 )
 from tree_agents.nn_delayed_q.imitation_trainer import ImitationTrainer
@@ -84,19 +82,6 @@ def test_trainer_keeps_only_the_newest_examples():
     np.testing.assert_allclose(trainer.mean_predictor_mse(np.zeros((1, 1))), [9 / 25])
     with pytest.raises(ValueError, match="x must be"):
         trainer.add_examples(np.zeros((2, 3)), np.zeros((2, 1)))
-
-
-def test_greedy_breaks_ties_at_random_and_follows_the_maximum():
-    rng = np.random.default_rng(0)
-    picks = greedy_actions(np.zeros((3000, 3)), rng)
-    counts = np.bincount(picks, minlength=3)
-    assert np.all(counts > 850), counts
-    q = np.array([[0.0, 2.0, 2.0], [5.0, 0.0, 1.0]])
-    picks = np.array([greedy_actions(q, rng) for _ in range(200)])
-    assert set(picks[:, 0]) == {1, 2} and set(picks[:, 1]) == {0}
-    explore = epsilon_greedy_actions(np.tile([[9.0, 0.0, 0.0]], (3000, 1)), 0.3, rng)
-    # Greedy 70 % of the time, plus a third of the random 30 %: 80 % action 0.
-    assert 0.76 < np.mean(explore == 0) < 0.84
 
 
 def test_coordinated_action_codes_roundtrip():

@@ -1,4 +1,4 @@
-"""Learning agents of the paper: the partition tree and its Q-learner (and, later, the per-joint nets)."""
+"""Learning agents of the paper: the partition tree and its Q-learner, and the per-joint nets with delayed Q."""
 
 from tree_agents.nn_delayed_q import NNDelayedQ
 from tree_agents.partition_tree import PartitionTree, PartitionTreeRegressor

@@ -8,41 +8,13 @@ later, because one 60 Hz step of a scaled joint command has too little effect to
 With ``delay=1`` this is plain one-step Q-learning. A Q-table here has shape
 (n_states, n_heads, n_actions): one head per joint, each choosing that joint's scale on its own
 (the paper's independent learners, all fed the same reward), or a single head over the joint
-choices of all joints together (``coordinated``, 3^6 actions for six joints).
+choices of all joints together (``coordinated``, 3^6 actions for six joints). Epsilon-greedy over
+these tables is ``tree_agents.common.epsilon_greedy_actions``, shared with PartitionTreeQ.
 """
 
 from __future__ import annotations
 
 import numpy as np
-
-
-def greedy_actions(q_rows: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """
-    The greedy action of every row, ties broken at random: a fresh, all-zero table then explores
-    every action instead of always taking the first.
-
-    :param q_rows: Q-values, shape (..., n_actions)
-    :param rng: source of the tie-breaking noise
-    :return: int64 array of shape (...)
-    """
-    best = q_rows == q_rows.max(axis=-1, keepdims=True)
-    # Among the tied maxima, the one with the largest uniform draw wins: a uniform pick.
-    return np.argmax(np.where(best, rng.random(q_rows.shape), -1.0), axis=-1)
-
-
-def epsilon_greedy_actions(q_rows: np.ndarray, epsilon: float, rng: np.random.Generator) -> np.ndarray:
-    """
-    Greedy actions, each replaced by a uniform random action with probability ``epsilon``.
-
-    :param q_rows: Q-values, shape (..., n_actions)
-    :param epsilon: exploration probability in [0, 1]
-    :param rng: random generator
-    :return: int64 array of shape (...)
-    """
-    actions = greedy_actions(q_rows, rng)
-    explore = rng.random(actions.shape) < epsilon
-    random_actions = rng.integers(0, q_rows.shape[-1], size=actions.shape)
-    return np.where(explore, random_actions, actions)
 
 
 def decode_joint_actions(index: np.ndarray, n_joints: int, n_scales: int) -> np.ndarray:

@@ -1,15 +1,19 @@
-"""Wrap a HumanoidWalk env for NNDelayedQ: ScaledControllerActions with the hand-coded gait as the
-teacher (and first controller), the cycle phase appended to the observation."""
+"""Wrap a HumanoidWalk env for NNDelayedQ (ScaledControllerActions with the hand-coded gait as the
+teacher and first controller, the cycle phase appended to the observation), and read back what a
+wrapped env brings: its action set, cycle and teacher."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from stable_baselines3.common.vec_env import VecEnv
 
 from humanoid_walk_env.wrappers import SAGITTAL_LEG_JOINTS, ScaledControllerActions
+from tree_agents.nn_delayed_q.controller import NetController
 
 PAPER_SCALES = (0.8, 1.0, 1.2)
 
@@ -51,4 +55,79 @@ def wrap_for_nn_delayed_q(
         initial_targets=None if initial is None else np.asarray(initial, dtype=np.float64),
         decision_interval=decision_interval,
         append_phase=True,
+    )
+
+
+def is_scaled(env: gym.Env) -> bool:
+    """Whether a ScaledControllerActions is somewhere in the wrapper stack.
+
+    :param env: the env to inspect
+    """
+    while isinstance(env, gym.Wrapper):
+        if isinstance(env, ScaledControllerActions):
+            return True
+        env = env.env
+    return False
+
+
+@dataclass(frozen=True)
+class ScaledEnvSpec:
+    """What NNDelayedQ reads from a VecEnv of ScaledControllerActions envs.
+
+    :param teacher: the controller the nets imitate (the wrapper's, or the one behind its nets)
+    :param scales: the scales an action picks among
+    :param joint_names: the joints the nets drive
+    :param joint_index: their action indices
+    :param coordinated: one action over all joints' scales
+    :param cycle_steps: control steps per gait cycle
+    :param observation_names: the wrapped observation's names (the phase last)
+    """
+
+    teacher: Any
+    scales: np.ndarray
+    joint_names: tuple[str, ...]
+    joint_index: np.ndarray
+    coordinated: bool
+    cycle_steps: int
+    observation_names: tuple[str, ...]
+
+
+def read_scaled_env(
+    env: VecEnv,
+    joints: Sequence[str] | None = None,
+    scales: Sequence[float] | None = None,
+    coordinated: bool | None = None,
+) -> ScaledEnvSpec:
+    """The action set, the cycle and the teacher of the VecEnv's ScaledControllerActions.
+
+    :param env: the VecEnv
+    :param joints: if given, must equal the wrapper's
+    :param scales: if given, must equal the wrapper's
+    :param coordinated: if given, must equal the wrapper's
+    """
+    try:
+        controller = env.get_attr("controller")[0]
+        env_scales = np.asarray(env.get_attr("scales")[0], dtype=np.float64)
+        env_joints = tuple(env.get_attr("controlled_joints")[0])
+    except AttributeError as error:
+        raise ValueError(f"env must be wrapped in ScaledControllerActions ({error})") from None
+    if not env.get_attr("append_phase")[0]:
+        raise ValueError("env's ScaledControllerActions must have append_phase=True (the Q-state bins it)")
+    if joints is not None and tuple(joints) != env_joints:
+        raise ValueError(f"joints {list(joints)} differ from the env's wrapper's {list(env_joints)}")
+    if scales is not None and not np.allclose(np.asarray(scales, dtype=np.float64), env_scales):
+        raise ValueError(f"scales {list(scales)} differ from the env's wrapper's {list(env_scales)}")
+    env_coordinated = bool(env.get_attr("coordinated")[0])
+    if coordinated is not None and bool(coordinated) != env_coordinated:
+        raise ValueError(f"coordinated={coordinated} differs from the env's wrapper's {env_coordinated}")
+    if not np.any(np.isclose(env_scales, 1.0)):
+        raise ValueError(f"scales must contain 1.0 (phase 1 follows the teacher unscaled), got {list(env_scales)}")
+    return ScaledEnvSpec(
+        teacher=controller.teacher if isinstance(controller, NetController) else controller,
+        scales=env_scales,
+        joint_names=env_joints,
+        joint_index=np.asarray(env.get_attr("joint_index")[0], dtype=np.int64),
+        coordinated=env_coordinated,
+        cycle_steps=int(env.get_attr("cycle_steps")[0]),
+        observation_names=tuple(env.get_attr("observation_names")[0]),
     )

@@ -9,12 +9,13 @@ every joint's held-out error is below a threshold or the phase's budget is spent
 Phase 2 (delayed Q-learning): the nets become the wrapper's controller and a Q-learner picks each
 joint's scale from the paper's discrete state, updated with the reward ``delay`` steps later:
 Q(s_t, a_t) += alpha * (r_{t+delay} + gamma * max_a Q(s_{t+delay}, a) - Q(s_t, a_t)).
+
+This module holds the algorithm's set-up, acting and saving; each phase's loop is in its own
+module (``imitation_loop``, ``delayed_q_loop``), the env's wrapping and reading in ``make_env``.
 """
 
 from __future__ import annotations
 
-import sys
-import time
 from collections.abc import Sequence
 from typing import Any, ClassVar, TypeVar
 
@@ -26,43 +27,27 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback, ConvertCallback
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
-from stable_baselines3.common.utils import LinearSchedule, safe_mean
 from stable_baselines3.common.vec_env import VecEnv
 
 from humanoid_walk_env.metrics import WalkingMetricsCallback
-from tree_agents.nn_delayed_q.controller import NET_OUTPUTS, FeatureReader, NetController
-from tree_agents.nn_delayed_q.delayed_q import (
-    DelayedTransitions,
-    encode_joint_actions,
+from tree_agents.common import (
+    check_fraction,
+    check_int,
+    check_positive,
+    check_q_learning_arguments,
     epsilon_greedy_actions,
-    q_update,
+    exploration_schedule,
 )
-from tree_agents.nn_delayed_q.imitation import ImitationPhase
-from tree_agents.nn_delayed_q.imitation_trainer import ImitationTrainer
-from tree_agents.nn_delayed_q.make_env import wrap_for_nn_delayed_q
-from tree_agents.nn_delayed_q.nets import n_phase_features
+from tree_agents.nn_delayed_q.arguments import check_hidden_sizes, check_net_output, check_phase_encoding, check_scales
+from tree_agents.nn_delayed_q.controller import FeatureReader, NetController
+from tree_agents.nn_delayed_q.delayed_q import encode_joint_actions
+from tree_agents.nn_delayed_q.delayed_q_loop import run_delayed_q_learning
+from tree_agents.nn_delayed_q.imitation_loop import run_imitation
+from tree_agents.nn_delayed_q.make_env import is_scaled, read_scaled_env, wrap_for_nn_delayed_q
 from tree_agents.nn_delayed_q.policies import NNDelayedQPolicy
 from tree_agents.nn_delayed_q.q_state import QStateEncoder
 
 SelfNNDelayedQ = TypeVar("SelfNNDelayedQ", bound="NNDelayedQ")
-
-
-def _check_fraction(name: str, value: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)) or not 0.0 <= value <= 1.0:
-        raise ValueError(f"{name} must be a number in [0, 1], got {value!r}")
-    return float(value)
-
-
-def _check_int(name: str, value: int, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
-
-
-def _check_positive(name: str, value: float) -> float:
-    if not isinstance(value, (int, float, np.floating)) or not np.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-    return float(value)
 
 
 class NNDelayedQ(BaseAlgorithm):
@@ -160,48 +145,32 @@ class NNDelayedQ(BaseAlgorithm):
         _init_setup_model: bool = True,
     ) -> None:
         # Arguments first, so that a bad one fails before any env is built.
-        if not callable(learning_rate):
-            _check_positive("learning_rate", learning_rate)
-        self.delay = _check_int("delay", delay, 1)
-        if not isinstance(gamma, (int, float, np.floating)) or not 0.0 <= gamma <= 1.0:
-            raise ValueError(f"gamma must be a number in [0, 1], got {gamma!r}")
-        self.gamma = float(gamma)
-        self.exploration_fraction = _check_fraction("exploration_fraction", exploration_fraction)
-        self.exploration_initial_eps = _check_fraction("exploration_initial_eps", exploration_initial_eps)
-        self.exploration_final_eps = _check_fraction("exploration_final_eps", exploration_final_eps)
-        self.imitation_fraction = _check_fraction("imitation_fraction", imitation_fraction)
-        self.imitation_threshold = _check_positive("imitation_threshold", imitation_threshold)
-        self.imitation_learning_rate = _check_positive("imitation_learning_rate", imitation_learning_rate)
-        self.imitation_batch_size = _check_int("imitation_batch_size", imitation_batch_size, 1)
-        self.imitation_chunk_size = _check_int("imitation_chunk_size", imitation_chunk_size, 1)
-        self.imitation_gradient_steps = _check_int("imitation_gradient_steps", imitation_gradient_steps, 0)
-        self.imitation_max_examples = _check_int("imitation_max_examples", imitation_max_examples, 1)
-        if len(hidden_sizes) == 0 or any(
-            isinstance(h, bool) or not isinstance(h, (int, np.integer)) or h < 1 for h in hidden_sizes
-        ):
-            raise ValueError(f"hidden_sizes must be a non-empty sequence of integers >= 1, got {hidden_sizes!r}")
-        self.hidden_sizes = tuple(int(h) for h in hidden_sizes)
-        try:
-            n_phase_features(phase_encoding)
-        except ValueError:
-            raise ValueError(f"phase_encoding must be 'linear' or 'sincos', got {phase_encoding!r}") from None
-        self.phase_encoding = phase_encoding
-        if net_output not in NET_OUTPUTS:
-            raise ValueError(f"net_output must be one of {NET_OUTPUTS}, got {net_output!r}")
-        self.net_output = net_output
-        self.phase_bin_steps = _check_int("phase_bin_steps", phase_bin_steps, 1)
+        (
+            _,
+            self.gamma,
+            self.exploration_fraction,
+            self.exploration_initial_eps,
+            self.exploration_final_eps,
+        ) = check_q_learning_arguments(
+            learning_rate, gamma, exploration_fraction, exploration_initial_eps, exploration_final_eps
+        )
+        self.delay = check_int("delay", delay, 1)
+        self.imitation_fraction = check_fraction("imitation_fraction", imitation_fraction)
+        self.imitation_threshold = check_positive("imitation_threshold", imitation_threshold)
+        self.imitation_learning_rate = check_positive("imitation_learning_rate", imitation_learning_rate)
+        self.imitation_batch_size = check_int("imitation_batch_size", imitation_batch_size, 1)
+        self.imitation_chunk_size = check_int("imitation_chunk_size", imitation_chunk_size, 1)
+        self.imitation_gradient_steps = check_int("imitation_gradient_steps", imitation_gradient_steps, 0)
+        self.imitation_max_examples = check_int("imitation_max_examples", imitation_max_examples, 1)
+        self.hidden_sizes = check_hidden_sizes(hidden_sizes)
+        self.phase_encoding = check_phase_encoding(phase_encoding)
+        self.net_output = check_net_output(net_output)
+        self.phase_bin_steps = check_int("phase_bin_steps", phase_bin_steps, 1)
         self.lean_thresholds = None if lean_thresholds is None else tuple(float(t) for t in lean_thresholds)
-        if scales is not None:
-            scales_array = np.asarray(scales, dtype=np.float64)
-            if scales_array.ndim != 1 or len(scales_array) == 0 or np.any(~np.isfinite(scales_array)):
-                raise ValueError(f"scales must be a non-empty sequence of finite numbers, got {scales!r}")
-            if np.any(scales_array <= 0):
-                raise ValueError(f"scales must all be > 0, got {list(scales)}")
-            if not np.any(np.isclose(scales_array, 1.0)):
-                raise ValueError(f"scales must contain 1.0 (phase 1 follows the teacher unscaled), got {list(scales)}")
+        check_scales(scales)
         self.walking_metrics = bool(walking_metrics)
 
-        if isinstance(env, str) or (isinstance(env, gym.Env) and not _is_scaled(env)):
+        if isinstance(env, str) or (isinstance(env, gym.Env) and not is_scaled(env)):
             env = wrap_for_nn_delayed_q(
                 env,
                 teacher=teacher,
@@ -245,30 +214,14 @@ class NNDelayedQ(BaseAlgorithm):
         coordinated: bool | None = None,
     ) -> None:
         """Take the action set, the cycle and the teacher from the VecEnv's ScaledControllerActions."""
-        try:
-            controller = env.get_attr("controller")[0]
-            env_scales = np.asarray(env.get_attr("scales")[0], dtype=np.float64)
-            env_joints = tuple(env.get_attr("controlled_joints")[0])
-        except AttributeError as error:
-            raise ValueError(f"env must be wrapped in ScaledControllerActions ({error})") from None
-        if not env.get_attr("append_phase")[0]:
-            raise ValueError("env's ScaledControllerActions must have append_phase=True (the Q-state bins it)")
-        if joints is not None and tuple(joints) != env_joints:
-            raise ValueError(f"joints {list(joints)} differ from the env's wrapper's {list(env_joints)}")
-        if scales is not None and not np.allclose(np.asarray(scales, dtype=np.float64), env_scales):
-            raise ValueError(f"scales {list(scales)} differ from the env's wrapper's {list(env_scales)}")
-        env_coordinated = bool(env.get_attr("coordinated")[0])
-        if coordinated is not None and bool(coordinated) != env_coordinated:
-            raise ValueError(f"coordinated={coordinated} differs from the env's wrapper's {env_coordinated}")
-        if not np.any(np.isclose(env_scales, 1.0)):
-            raise ValueError(f"scales must contain 1.0 (phase 1 follows the teacher unscaled), got {list(env_scales)}")
-        self.teacher = controller.teacher if isinstance(controller, NetController) else controller
-        self.scales = env_scales
-        self.joint_names = env_joints
-        self.joint_index = np.asarray(env.get_attr("joint_index")[0], dtype=np.int64)
-        self.coordinated = env_coordinated
-        self.cycle_steps = int(env.get_attr("cycle_steps")[0])
-        self.observation_names = tuple(env.get_attr("observation_names")[0])
+        spec = read_scaled_env(env, joints, scales, coordinated)
+        self.teacher = spec.teacher
+        self.scales = spec.scales
+        self.joint_names = spec.joint_names
+        self.joint_index = spec.joint_index
+        self.coordinated = spec.coordinated
+        self.cycle_steps = spec.cycle_steps
+        self.observation_names = spec.observation_names
 
     def _setup_model(self) -> None:
         self._setup_lr_schedule()
@@ -302,11 +255,8 @@ class NNDelayedQ(BaseAlgorithm):
         if self.q_table.shape != expected:
             raise ValueError(f"q_table has shape {self.q_table.shape}, the settings need {expected}")
         self.policy.set_q(self.q_table, self.encoder, self.unit_action, n_scales)
-        # A zero fraction means "no decay": LinearSchedule would divide by it.
-        self.exploration_schedule = LinearSchedule(
-            self.exploration_final_eps if self.exploration_fraction == 0 else self.exploration_initial_eps,
-            self.exploration_final_eps,
-            max(self.exploration_fraction, 1e-9),
+        self.exploration_schedule = exploration_schedule(
+            self.exploration_initial_eps, self.exploration_final_eps, self.exploration_fraction
         )
         if self.env is not None:
             self._install_controllers()
@@ -423,7 +373,7 @@ class NNDelayedQ(BaseAlgorithm):
         :return: the trained model
         """
         fraction = self.imitation_fraction if imitation_fraction is None else imitation_fraction
-        fraction = _check_fraction("imitation_fraction", fraction)
+        fraction = check_fraction("imitation_fraction", fraction)
         th.set_num_threads(1)  # tiny nets: one thread is faster, and leaves the other core to physics
         if callback is None:
             callbacks: list[BaseCallback] = []
@@ -443,12 +393,12 @@ class NNDelayedQ(BaseAlgorithm):
         if not self.imitation_done:
             self._install_controllers()
             budget_end = start_steps + round(fraction * (total_timesteps - start_steps))
-            if not self._imitate(budget_end, total_timesteps, callback):
+            if not run_imitation(self, budget_end, total_timesteps, callback):
                 callback.on_training_end()
                 return self
             self.imitation_done = True
             self._install_controllers()
-        self._delayed_q_learning(total_timesteps, callback, log_interval)
+        run_delayed_q_learning(self, total_timesteps, callback, log_interval)
         callback.on_training_end()
         return self
 
@@ -461,130 +411,3 @@ class NNDelayedQ(BaseAlgorithm):
         callback.update_locals(local_vars)
         keep_going = callback.on_step()
         return new_obs, rewards, dones, infos, keep_going
-
-    def _imitate(self, budget_end: int, total_timesteps: int, callback: BaseCallback) -> bool:
-        """Phase 1 until converged or ``budget_end`` steps; False if a callback stopped training."""
-        assert self.env is not None
-        trainer = ImitationTrainer(
-            self.policy.nets,
-            learning_rate=self.imitation_learning_rate,
-            batch_size=self.imitation_batch_size,
-            max_examples=self.imitation_max_examples,
-            seed=self.seed,
-        )
-        self._imitation = ImitationPhase(
-            trainer,
-            self.teacher,
-            self.reader,
-            self.joint_index,
-            chunk_size=self.imitation_chunk_size,
-            gradient_steps=self.imitation_gradient_steps,
-            threshold=self.imitation_threshold,
-            net_output=self.net_output,
-        )
-        unit = np.full((self.env.num_envs, *self.action_space.shape), self.unit_action, dtype=np.int64)
-        if self.coordinated:
-            unit = unit.reshape(self.env.num_envs)
-        valid = np.ones(self.env.num_envs, dtype=bool)
-        while self.num_timesteps < budget_end:
-            chunk_full = self._imitation.add(self._last_obs, valid)
-            new_obs, _, _, _, keep_going = self._step_env(unit, callback, {})
-            self._last_obs = new_obs
-            self._update_current_progress_remaining(self.num_timesteps, total_timesteps)
-            if not keep_going:
-                return False
-            if chunk_full:
-                self._finish_chunk(trainer)
-                if self._imitation.converged:
-                    self.imitation_converged = True
-                    return True
-        # The budget ran out mid-chunk: train on what is left rather than waste it (with a budget
-        # below one chunk this is the only training, and it sets the nets' output range).
-        if self._imitation.n_pending > 0:
-            self._finish_chunk(trainer)
-            self.imitation_converged = self._imitation.converged
-        return True
-
-    def _finish_chunk(self, trainer: ImitationTrainer) -> None:
-        mse, relative = self._imitation.finish_chunk()
-        self.imitation_history.append((self.num_timesteps, mse, relative))
-        for name, value, rel in zip(self.joint_names, mse, relative):
-            self.logger.record(f"imitation/{name}_mse", float(value))
-            self.logger.record(f"imitation/{name}_relative_mse", float(rel))
-        self.logger.record("imitation/examples", trainer.n_examples)
-        self._dump_time_logs()
-
-    def _delayed_q_learning(self, total_timesteps: int, callback: BaseCallback, log_interval: int) -> None:
-        assert self.env is not None and self.q_table is not None
-        n_envs = self.env.num_envs
-        n_heads = self.q_table.shape[1]
-        self._transitions = DelayedTransitions(n_envs, n_heads, self.delay)
-        phase_start = self.num_timesteps
-        phase_steps = max(total_timesteps - phase_start, 1)
-        td_errors: list[float] = []
-        while self.num_timesteps < total_timesteps:
-            progress_remaining = 1.0 - (self.num_timesteps - phase_start) / phase_steps
-            self.exploration_rate = self.exploration_schedule(progress_remaining)
-            alpha = float(self.lr_schedule(progress_remaining))
-            states = self.encoder.encode(self._last_obs)
-            head_actions = epsilon_greedy_actions(self.q_table[states], self.exploration_rate, self._rng)
-            actions = head_actions[:, 0] if self.coordinated else head_actions
-            new_obs, rewards, dones, infos, keep_going = self._step_env(actions, callback, {})
-            # The state an episode really ended in, not the next episode's first one.
-            next_obs = np.array(new_obs, copy=True)
-            truncated = np.zeros(n_envs, dtype=bool)
-            for i in np.flatnonzero(dones):
-                next_obs[i] = infos[i]["terminal_observation"]
-                truncated[i] = bool(infos[i].get("TimeLimit.truncated", False))
-            terminated = dones & ~truncated
-            batch = self._transitions.push(
-                states, head_actions, rewards, self.encoder.encode(next_obs), terminated, truncated
-            )
-            td = q_update(self.q_table, *batch, alpha=alpha, gamma=self.gamma)
-            if td.size:
-                td_errors.append(float(np.mean(np.abs(td))))
-                self._n_updates += len(td)
-            self._last_obs = new_obs
-            self._update_current_progress_remaining(self.num_timesteps, total_timesteps)
-            if not keep_going:
-                return
-            for done in dones:
-                if done:
-                    self._episode_num += 1
-                    if log_interval is not None and self._episode_num % log_interval == 0:
-                        self.logger.record("train/learning_rate", alpha)
-                        self.logger.record("train/abs_td_error", safe_mean(td_errors))
-                        self.logger.record("train/n_updates", self._n_updates)
-                        td_errors = []
-                        self._dump_rollout_logs()
-
-    # --- logging --------------------------------------------------------------------------------
-
-    def _dump_time_logs(self) -> None:
-        time_elapsed = max((time.time_ns() - self.start_time) / 1e9, sys.float_info.epsilon)
-        fps = int((self.num_timesteps - self._num_timesteps_at_start) / time_elapsed)
-        self.logger.record("time/fps", fps)
-        self.logger.record("time/time_elapsed", int(time_elapsed), exclude="tensorboard")
-        self.logger.record("time/total_timesteps", self.num_timesteps, exclude="tensorboard")
-        self.logger.dump(step=self.num_timesteps)
-
-    def _dump_rollout_logs(self) -> None:
-        """SB3's rollout keys, as DQN writes them."""
-        assert self.ep_info_buffer is not None
-        self.logger.record("time/episodes", self._episode_num, exclude="tensorboard")
-        if len(self.ep_info_buffer) > 0 and len(self.ep_info_buffer[0]) > 0:
-            self.logger.record("rollout/ep_rew_mean", safe_mean([ep["r"] for ep in self.ep_info_buffer]))
-            self.logger.record("rollout/ep_len_mean", safe_mean([ep["l"] for ep in self.ep_info_buffer]))
-        self.logger.record("rollout/exploration_rate", self.exploration_rate)
-        self._dump_time_logs()
-
-
-def _is_scaled(env: gym.Env) -> bool:
-    """Whether a ScaledControllerActions is somewhere in the wrapper stack."""
-    from humanoid_walk_env.wrappers import ScaledControllerActions
-
-    while isinstance(env, gym.Wrapper):
-        if isinstance(env, ScaledControllerActions):
-            return True
-        env = env.env
-    return False

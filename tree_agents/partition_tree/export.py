@@ -1,14 +1,27 @@
-"""Readable text of a partition tree, laid out like scikit-learn's ``export_text``."""
+"""Readable text of a partition tree, laid out like scikit-learn's ``export_text``.
+
+This module reads a tree through the arrays it stores (the ``TreeArrays`` protocol) and imports
+nothing of ``tree.py``, so ``PartitionTree.export_text`` can call it without an import circle.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 
-if TYPE_CHECKING:
-    from tree_agents.partition_tree.tree import PartitionTree
+
+class TreeArrays(Protocol):
+    """What ``export_text`` reads of a tree: its size and its flat node arrays."""
+
+    n_features: int
+    n_leaves: int
+    feature: np.ndarray
+    threshold: np.ndarray
+    left: np.ndarray
+    right: np.ndarray
+    leaf_of_node: np.ndarray
 
 
 def _format_value(value: np.ndarray | float, decimals: int) -> str:
@@ -18,14 +31,14 @@ def _format_value(value: np.ndarray | float, decimals: int) -> str:
 
 
 def export_text(
-    tree: PartitionTree,
+    tree: TreeArrays,
     feature_names: Sequence[str] | None = None,
     leaf_values: np.ndarray | None = None,
     decimals: int = 3,
 ) -> str:
     """One line per test and per leaf, children indented under their test.
 
-    :param tree: the tree to describe
+    :param tree: the tree to describe (a ``PartitionTree`` or anything with its arrays)
     :param feature_names: one name per input dimension (default ``x[i]``)
     :param leaf_values: optional per-leaf values, shape (n_leaves,) or (n_leaves, k)
     :param decimals: digits after the point for thresholds and values

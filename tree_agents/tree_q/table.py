@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from tree_agents.common import greedy_actions
 from tree_agents.partition_tree.buffers import ExampleBuffers
 from tree_agents.partition_tree.rule import GrowthRule
 from tree_agents.partition_tree.split import Split
@@ -81,10 +82,7 @@ class TreeQTable:
             training: with a zero table, plain argmax would always pick action 0.
         """
         q = self.q_values(obs)
-        if rng is None:
-            return q.argmax(axis=1)
-        best = q == q.max(axis=1, keepdims=True)
-        return (rng.random(q.shape) * best).argmax(axis=1)
+        return q.argmax(axis=1) if rng is None else greedy_actions(q, rng)
 
     def update(self, obs: np.ndarray, action: int, target: float, alpha: float) -> float:
         """One Q-learning step toward ``target`` and one stored example; may split the leaf.

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import io
 import pathlib
-import sys
-import time
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -15,8 +13,15 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.save_util import load_from_zip_file
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
-from stable_baselines3.common.utils import LinearSchedule, safe_mean
 
+from tree_agents.common import (
+    check_int,
+    check_q_learning_arguments,
+    dump_time_logs,
+    epsilon_greedy_actions,
+    exploration_schedule,
+    record_rollout_logs,
+)
 from tree_agents.partition_tree.rule import GrowthRule
 from tree_agents.tree_q.nstep import NStepQueues, PendingTarget
 from tree_agents.tree_q.policies import MlpPolicy, TreeQPolicy
@@ -45,7 +50,8 @@ class PartitionTreeQ(BaseAlgorithm):
     :param learning_rate: the Q-learning step size alpha, a float or a schedule of the remaining progress
     :param gamma: the discount factor
     :param n_step: the return horizon (1 = one-step Q-learning, the paper's)
-    :param exploration_fraction: the fraction of training over which epsilon falls linearly
+    :param exploration_fraction: the fraction of training over which epsilon falls linearly (0: no
+        decay, ``exploration_final_eps`` throughout)
     :param exploration_initial_eps: epsilon at the start
     :param exploration_final_eps: epsilon after ``exploration_fraction`` of training
     :param min_samples_split: examples a (leaf, action) pair must hold before its leaf tries to split (paper: 20)
@@ -111,20 +117,16 @@ class PartitionTreeQ(BaseAlgorithm):
             support_multi_env=True,
             seed=seed,
         )
-        if not 0.0 <= gamma <= 1.0:
-            raise ValueError(f"gamma must be in [0, 1], got {gamma}")
-        if int(n_step) != n_step or n_step < 1:
-            raise ValueError(f"n_step must be an integer >= 1, got {n_step}")
-        if not 0.0 < exploration_fraction <= 1.0:
-            raise ValueError(f"exploration_fraction must be in (0, 1], got {exploration_fraction}")
-        for name, eps in (
-            ("exploration_initial_eps", exploration_initial_eps),
-            ("exploration_final_eps", exploration_final_eps),
-        ):
-            if not 0.0 <= eps <= 1.0:
-                raise ValueError(f"{name} must be in [0, 1], got {eps}")
-        if not callable(learning_rate) and not 0.0 < learning_rate <= 1.0:
-            raise ValueError(f"learning_rate must be in (0, 1] (or a schedule), got {learning_rate}")
+        (
+            _,
+            self.gamma,
+            self.exploration_fraction,
+            self.exploration_initial_eps,
+            self.exploration_final_eps,
+        ) = check_q_learning_arguments(
+            learning_rate, gamma, exploration_fraction, exploration_initial_eps, exploration_final_eps
+        )
+        self.n_step = check_int("n_step", n_step, 1)
         # GrowthRule checks min_samples_split, min_gain, criterion, min_samples_leaf, the limits.
         self.rule = GrowthRule(
             min_samples_split=min_samples_split,
@@ -140,11 +142,6 @@ class PartitionTreeQ(BaseAlgorithm):
             raise ValueError(
                 f"buffer_size must be >= min_samples_split ({min_samples_split}), got {buffer_size}"
             )
-        self.gamma = float(gamma)
-        self.n_step = int(n_step)
-        self.exploration_fraction = float(exploration_fraction)
-        self.exploration_initial_eps = float(exploration_initial_eps)
-        self.exploration_final_eps = float(exploration_final_eps)
         self.inherit_q = bool(inherit_q)
         self.q_init = float(q_init)
         self.exploration_rate = self.exploration_initial_eps
@@ -185,7 +182,7 @@ class PartitionTreeQ(BaseAlgorithm):
         self.policy = self.policy_class(  # type: ignore[assignment]
             self.observation_space, self.action_space, table=self.table, **self.policy_kwargs
         )
-        self.exploration_schedule = LinearSchedule(
+        self.exploration_schedule = exploration_schedule(
             self.exploration_initial_eps, self.exploration_final_eps, self.exploration_fraction
         )
         self._rng = np.random.default_rng(self.seed)
@@ -202,11 +199,7 @@ class PartitionTreeQ(BaseAlgorithm):
     def _explore(self, obs: np.ndarray) -> np.ndarray:
         """Epsilon-greedy actions for a batch, greedy ties broken at random."""
         assert self.table is not None
-        actions = self.table.greedy(obs, rng=self._rng)
-        random = self._rng.random(len(obs)) < self.exploration_rate
-        if random.any():
-            actions[random] = self._rng.integers(self.action_space.n, size=int(random.sum()))  # type: ignore[attr-defined]
-        return actions
+        return epsilon_greedy_actions(self.table.q_values(obs), self.exploration_rate, self._rng)
 
     def predict(
         self,
@@ -313,17 +306,8 @@ class PartitionTreeQ(BaseAlgorithm):
 
     def dump_logs(self) -> None:
         """Write the logs under SB3's keys, plus the tree's size and the TD error."""
-        assert self.table is not None and self.ep_info_buffer is not None
-        elapsed = max((time.time_ns() - self.start_time) / 1e9, sys.float_info.epsilon)
-        fps = int((self.num_timesteps - self._num_timesteps_at_start) / elapsed)
-        self.logger.record("time/episodes", self._episode_num, exclude="tensorboard")
-        if len(self.ep_info_buffer) > 0 and len(self.ep_info_buffer[0]) > 0:
-            self.logger.record("rollout/ep_rew_mean", safe_mean([ep["r"] for ep in self.ep_info_buffer]))
-            self.logger.record("rollout/ep_len_mean", safe_mean([ep["l"] for ep in self.ep_info_buffer]))
-        self.logger.record("rollout/exploration_rate", self.exploration_rate)
-        self.logger.record("time/fps", fps)
-        self.logger.record("time/time_elapsed", int(elapsed), exclude="tensorboard")
-        self.logger.record("time/total_timesteps", self.num_timesteps, exclude="tensorboard")
+        assert self.table is not None
+        record_rollout_logs(self, self.exploration_rate)
         self.logger.record("train/n_leaves", self.table.n_leaves)
         self.logger.record("train/depth", self.table.tree.depth)
         self.logger.record("train/n_splits", self.table.n_splits)
@@ -333,7 +317,7 @@ class PartitionTreeQ(BaseAlgorithm):
         if self._td_errors:
             self.logger.record("train/td_error", float(np.mean(self._td_errors)))
             self._td_errors = []
-        self.logger.dump(step=self.num_timesteps)
+        dump_time_logs(self)
 
     # ------------------------------------------------------- introspection
     def observation_names(self) -> list[str] | None:

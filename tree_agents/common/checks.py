@@ -1,0 +1,92 @@
+"""Argument checks shared by the tree agents, so the same argument is judged the same way in both.
+
+Each check raises a ``ValueError`` naming the argument and what is allowed, and returns the value
+converted to its plain Python type.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+
+def _is_number(value: Any) -> bool:
+    return not isinstance(value, bool) and isinstance(value, (int, float, np.integer, np.floating))
+
+
+def check_fraction(name: str, value: float) -> float:
+    """A number in [0, 1] (a probability, a share of the budget, a discount factor).
+
+    :param name: the argument's name, for the message
+    :param value: the value to check
+    """
+    if not _is_number(value) or not 0.0 <= value <= 1.0:
+        raise ValueError(f"{name} must be a number in [0, 1], got {value!r}")
+    return float(value)
+
+
+def check_int(name: str, value: int, minimum: int) -> int:
+    """An integer >= ``minimum`` (a float such as 4.0 is accepted when it is whole, as YAML gives).
+
+    :param name: the argument's name, for the message
+    :param value: the value to check
+    :param minimum: the least allowed value
+    """
+    whole = _is_number(value) and np.isfinite(value) and int(value) == value
+    if not whole or value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def check_positive(name: str, value: float) -> float:
+    """A finite number > 0.
+
+    :param name: the argument's name, for the message
+    :param value: the value to check
+    """
+    if not _is_number(value) or not np.isfinite(value) or value <= 0:
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    return float(value)
+
+
+def check_learning_rate(value: Any) -> Any:
+    """A tabular Q-learning step size: a number in (0, 1], or a schedule (a callable of the
+    remaining progress, checked by SB3 when called). Above 1 a step overshoots its target, so
+    the table's values oscillate and grow instead of averaging.
+
+    :param value: the learning rate or schedule
+    """
+    if callable(value):
+        return value
+    if not _is_number(value) or not 0.0 < value <= 1.0:
+        raise ValueError(f"learning_rate must be a number in (0, 1] or a schedule, got {value!r}")
+    return float(value)
+
+
+def check_q_learning_arguments(
+    learning_rate: Any,
+    gamma: float,
+    exploration_fraction: float,
+    exploration_initial_eps: float,
+    exploration_final_eps: float,
+) -> tuple[Any, float, float, float, float]:
+    """The arguments every tabular Q-learner of this package takes, checked alike.
+
+    ``exploration_fraction=0`` is allowed and means no decay: epsilon is
+    ``exploration_final_eps`` from the first step (see :func:`exploration_schedule`).
+
+    :param learning_rate: the step size alpha or a schedule, see :func:`check_learning_rate`
+    :param gamma: the discount factor, in [0, 1]
+    :param exploration_fraction: the share of training over which epsilon decays, in [0, 1]
+    :param exploration_initial_eps: epsilon at the start, in [0, 1]
+    :param exploration_final_eps: epsilon after the decay, in [0, 1]
+    :return: the same values, converted
+    """
+    return (
+        check_learning_rate(learning_rate),
+        check_fraction("gamma", gamma),
+        check_fraction("exploration_fraction", exploration_fraction),
+        check_fraction("exploration_initial_eps", exploration_initial_eps),
+        check_fraction("exploration_final_eps", exploration_final_eps),
+    )

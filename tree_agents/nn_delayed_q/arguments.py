@@ -1,0 +1,60 @@
+"""NNDelayedQ's own argument checks (those it shares with PartitionTreeQ are in ``tree_agents.common``)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from tree_agents.nn_delayed_q.controller import NET_OUTPUTS
+from tree_agents.nn_delayed_q.nets import n_phase_features
+
+
+def check_hidden_sizes(hidden_sizes: Sequence[int]) -> tuple[int, ...]:
+    """A non-empty sequence of layer widths >= 1.
+
+    :param hidden_sizes: the nets' hidden layer widths
+    """
+    if len(hidden_sizes) == 0 or any(
+        isinstance(h, bool) or not isinstance(h, (int, np.integer)) or h < 1 for h in hidden_sizes
+    ):
+        raise ValueError(f"hidden_sizes must be a non-empty sequence of integers >= 1, got {hidden_sizes!r}")
+    return tuple(int(h) for h in hidden_sizes)
+
+
+def check_phase_encoding(phase_encoding: str) -> str:
+    """``"linear"`` or ``"sincos"``.
+
+    :param phase_encoding: the nets' cycle-phase input
+    """
+    try:
+        n_phase_features(phase_encoding)
+    except ValueError:
+        raise ValueError(f"phase_encoding must be 'linear' or 'sincos', got {phase_encoding!r}") from None
+    return phase_encoding
+
+
+def check_net_output(net_output: str) -> str:
+    """One of ``NET_OUTPUTS``.
+
+    :param net_output: what a net learns
+    """
+    if net_output not in NET_OUTPUTS:
+        raise ValueError(f"net_output must be one of {NET_OUTPUTS}, got {net_output!r}")
+    return net_output
+
+
+def check_scales(scales: Sequence[float] | None) -> None:
+    """None, or finite scales > 0 that include 1.0 (phase 1 follows the teacher unscaled).
+
+    :param scales: the scales a Q action picks among
+    """
+    if scales is None:
+        return
+    scales_array = np.asarray(scales, dtype=np.float64)
+    if scales_array.ndim != 1 or len(scales_array) == 0 or np.any(~np.isfinite(scales_array)):
+        raise ValueError(f"scales must be a non-empty sequence of finite numbers, got {scales!r}")
+    if np.any(scales_array <= 0):
+        raise ValueError(f"scales must all be > 0, got {list(scales)}")
+    if not np.any(np.isclose(scales_array, 1.0)):
+        raise ValueError(f"scales must contain 1.0 (phase 1 follows the teacher unscaled), got {list(scales)}")
