@@ -7,6 +7,8 @@ Importing the package registers the env ids, because Gymnasium 1.x loads no entr
 
 from gymnasium.envs.registration import register, registry
 
+# First: imports pybullet with its C banner filtered (c_output.py), before any module that uses it.
+from humanoid_walk_env import c_output  # noqa: F401  (isort: keep first)
 from humanoid_walk_env.walk_env import HIGH_FRICTION, LOW_FRICTION, HumanoidWalkEnv
 
 #: Control steps per episode of the registered ids (16.7 s at 60 Hz).

@@ -9,6 +9,8 @@ import pybullet
 import pybullet_data
 from pybullet_utils.bullet_client import BulletClient
 
+from humanoid_walk_env.c_output import filtered_c_output
+
 
 class Simulation:
     """Owns one ``BulletClient`` so that envs in one process (or in subprocesses) never share physics.
@@ -32,7 +34,8 @@ class Simulation:
         self.physics_hz = float(physics_hz)
         self.frame_skip = int(frame_skip)
         self.manual_substeps = bool(manual_substeps)
-        self.client: BulletClient | None = BulletClient(pybullet.GUI if gui else pybullet.DIRECT)
+        with filtered_c_output():  # connect echoes ``argv[0]=`` from C on every client
+            self.client: BulletClient | None = BulletClient(pybullet.GUI if gui else pybullet.DIRECT)
         self.client.setAdditionalSearchPath(pybullet_data.getDataPath())
         self.client.setGravity(0.0, 0.0, -9.81)
         calls = self.frame_skip if self.manual_substeps else 1
