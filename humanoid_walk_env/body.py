@@ -160,6 +160,11 @@ class Humanoid:
             velocityGains=self._vgains,
         )
 
+    def set_motor_force_scale(self, scale: float) -> None:
+        """Cap the position motors' force at ``scale`` times the torque limits (v0's unaided stepping, see
+        the env's Version History)."""
+        self._forces = (self.torque_limits * float(scale)).tolist()
+
     def set_torques(self, torques: list[float]) -> None:
         """Apply joint torques (N*m, a list in joint order) for the next ``stepSimulation`` call only."""
         self._motor_array(pybullet.TORQUE_CONTROL, forces=torques)

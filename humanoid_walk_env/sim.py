@@ -63,10 +63,13 @@ class Simulation:
         self.client.changeDynamics(self.ground_id, -1, lateralFriction=float(friction))
         return self.ground_id
 
-    def step(self, before_substep: Callable[[], None] | None = None) -> None:
+    def step(
+        self, before_substep: Callable[[], None] | None = None, after_substep: Callable[[], None] | None = None
+    ) -> None:
         """Advance one control step (``frame_skip`` physics steps).
 
         :param before_substep: with ``manual_substeps``, called before every physics step.
+        :param after_substep: with ``manual_substeps``, called after every physics step (foot contacts).
         """
         if self.manual_substeps:
             step = self._step
@@ -74,6 +77,8 @@ class Simulation:
                 if before_substep is not None:
                     before_substep()
                 step()
+                if after_substep is not None:
+                    after_substep()
         else:
             self._step()
 

@@ -11,6 +11,7 @@ from gymnasium import spaces
 
 from humanoid_walk_env.balance_assist import BalanceAssist
 from humanoid_walk_env.body import MODELS, BodyState, Humanoid, euler_from_quaternion
+from humanoid_walk_env.foot_contacts import FootContactCounter
 from humanoid_walk_env.sim import Simulation
 
 #: Ground friction of the registered ids. Bullet combines the ground's and the foot's (1.0)
@@ -103,6 +104,9 @@ class HumanoidWalkEnv(gym.Env):
     ``info`` of every step and reset holds each term beside ``x_position``, ``y_position``,
     ``x_velocity``, ``torso_z``, ``left_foot_contact``, ``right_foot_contact``, ``mechanical_power``
     (sum over joints of ``|tau * omega|`` at the end of the step, W) and ``physics_error``.
+    ``info["foot_contacts"]`` (``foot_contacts.FootContacts``) counts, since the reset and at the physics
+    rate, the steps each foot presses on the ground, double support and flight, and holds the latest
+    debounced heel strikes and toe-offs: the gait metrics' input (``docs/gait_lab.md``).
 
     ## Starting State
     The body stands at the origin facing +x with its lowest point on the ground, every joint at 0
@@ -129,6 +133,7 @@ class HumanoidWalkEnv(gym.Env):
     | frame_skip | 4 | physics steps per control step, >= 1 |
     | physics_hz | 240 | physics steps per second |
     | balance_assist | False | apply the torso's balance aid (``balance_assist.py``) |
+    | physics_rate_contacts | True | count foot contacts after every physics step (False: once per control step) |
     | assist_kp, assist_kd | 1500, 150 | the aid's roll/pitch stiffness and damping |
     | forward_reward_weight | 1.0 | weight of the forward velocity |
     | ctrl_cost_weight | 0.0 | weight of ``sum(action ** 2)`` |
@@ -140,7 +145,12 @@ class HumanoidWalkEnv(gym.Env):
     | width, height | 320, 240 | size of rgb_array frames |
 
     ## Version History
-    - v0: initial version.
+    - v0: initial version. Without the aid, v0 took a control step's physics steps in one ``stepSimulation``
+      call (``numSubSteps``), where Bullet caps a position motor's impulse per physics step at its force
+      times the whole control step: the motors' effective force cap is ``frame_skip`` times the torque
+      limit (4x; with the aid, stepped one physics step per call, it is 1x). Counting contacts at the
+      physics rate steps one physics step per call; v0 keeps its numbers by scaling the cap to match
+      (bit-identical, ``tests/test_foot_contacts.py``).
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 60}
@@ -154,6 +164,7 @@ class HumanoidWalkEnv(gym.Env):
         frame_skip: int = 4,
         physics_hz: float = 240.0,
         balance_assist: bool = False,
+        physics_rate_contacts: bool = True,
         assist_kp: float = 1500.0,
         assist_kd: float = 150.0,
         forward_reward_weight: float = 1.0,
@@ -183,13 +194,29 @@ class HumanoidWalkEnv(gym.Env):
         self.render_mode = render_mode
         self.width, self.height = int(width), int(height)
 
-        # The aid is feedback at the physics rate, so only the aided env steps physics step by step.
-        self._sim = Simulation(
-            physics_hz, int(frame_skip), manual_substeps=self.balance_assist, gui=render_mode == "human"
-        )
+        # The aid is feedback at the physics rate and the foot contacts are counted at it: either
+        # steps the physics one step per stepSimulation call.
+        self.physics_rate_contacts = bool(physics_rate_contacts)
+        manual = self.balance_assist or self.physics_rate_contacts
+        self._sim = Simulation(physics_hz, int(frame_skip), manual_substeps=manual, gui=render_mode == "human")
         ground = self._sim.add_ground(self.ground_friction)
         self.body = Humanoid(self._sim.client, model, ground, foot_friction=foot_friction)
         self._before_substep = None
+        feet = (self.body.left_foot, self.body.right_foot)
+        self._contacts = FootContactCounter(
+            self._sim.client, self.body.body_id, ground, feet, 1.0 / float(physics_hz), 1 if manual else int(frame_skip)
+        )
+        self._after_substep = self._contacts.sample if manual else None
+        self._torques_by_substep = False
+        if manual and not self.balance_assist:
+            # v0 without the aid as it was with numSubSteps (Version History): the same motor cap, and
+            # a torque command (cleared after every stepSimulation call) resent every physics step.
+            if control == "torque":
+                # Bullet adds up torque commands until the next physics step: sent only here, once each.
+                self._before_substep = lambda: self.body.set_torques(self._torques)
+                self._torques_by_substep = True
+            else:
+                self.body.set_motor_force_scale(int(frame_skip))
         if self.balance_assist:
             apply_aid = BalanceAssist(kp=assist_kp, kd=assist_kd).hook(self._sim.client, self.body.body_id)
             if control == "torque":
@@ -274,6 +301,7 @@ class HumanoidWalkEnv(gym.Env):
         # Contact points are cached from the last physics step, which may be the previous
         # episode's: recompute them for the new pose so the first observation depends on the seed only.
         self._sim.client.performCollisionDetection()
+        self._contacts.reset()
         if self.control == "position":
             self.body.set_position_targets(q)  # hold the start pose until the first action
         self._state = self.body.read()
@@ -291,8 +319,11 @@ class HumanoidWalkEnv(gym.Env):
             self.body.set_position_targets(self._joint_mid + action * self._joint_half)
         else:
             self._torques = (action * self.body.torque_limits).tolist()
-            self.body.set_torques(self._torques)
-        self._sim.step(self._before_substep)
+            if not self._torques_by_substep:
+                self.body.set_torques(self._torques)
+        self._sim.step(self._before_substep, self._after_substep)
+        if self._after_substep is None:
+            self._contacts.sample()  # the control rate: the last physics step's contacts
         state = self.body.read()
         obs = self._observation(state)
 
@@ -369,6 +400,7 @@ class HumanoidWalkEnv(gym.Env):
             "left_foot_contact": s.left_contact,
             "right_foot_contact": s.right_contact,
             "mechanical_power": float(np.abs(s.joint_torques * s.joint_velocities).sum()),
+            "foot_contacts": self._contacts.totals(),
             "physics_error": physics_error,
         }
 
