@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 from typing import Any
 
@@ -35,6 +36,8 @@ _TORSO_NAMES = (
 _TAIL_NAMES = ("left_foot_contact", "right_foot_contact", "head_forward", "head_lateral")
 # Joint velocities are scaled into roughly [-1, 1] for learners; the scale is part of the contract.
 JOINT_VELOCITY_SCALE = 0.1
+#: Actions an episode records for pickling (the copy replays them); past it the episode cannot be copied.
+MAX_REPLAY_STEPS = 100_000
 # A torso faster than this (m/s) means the solver blew up: no humanoid runs or falls this fast.
 _MAX_SPEED = 50.0
 
@@ -151,6 +154,10 @@ class HumanoidWalkEnv(gym.Env):
       limit (4x; with the aid, stepped one physics step per call, it is 1x). Counting contacts at the
       physics rate steps one physics step per call; v0 keeps its numbers by scaling the cap to match
       (bit-identical, ``tests/test_foot_contacts.py``).
+      Later fixes that move no observation, reward or episode end:
+      ``info["mechanical_power"]`` in ``control="torque"`` is computed from the commanded torques
+      (PyBullet reports none under TORQUE_CONTROL, so it was always 0); ``pickle`` and
+      ``copy.deepcopy`` give an env in the same world (the copy replays the episode in its own client).
     """
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 60}
@@ -177,6 +184,9 @@ class HumanoidWalkEnv(gym.Env):
         width: int = 320,
         height: int = 240,
     ) -> None:
+        # Every constructor argument, first thing (so arguments added later are kept too): a pickled
+        # or deep-copied env is rebuilt from them, then its world is restored (``__setstate__``).
+        self._init_kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         _check_arguments(
             model, control, ground_friction, foot_friction, frame_skip, physics_hz, forward_reward_weight,
             ctrl_cost_weight, healthy_reward, healthy_z_range, reset_noise_scale, render_mode, width, height,
@@ -229,6 +239,10 @@ class HumanoidWalkEnv(gym.Env):
             else:
                 self._before_substep = apply_aid
         self._torques: list[float] = []
+        # The motor command in force: position targets (rad) or commanded torques (N*m), by mode.
+        self._command = np.zeros(self.body.n_joints)
+        self._reset_rng: np.random.Generator | None = None
+        self._episode_actions: list[np.ndarray] = []
 
         n = self.body.n_joints
         self.joint_names: tuple[str, ...] = self.body.joint_names
@@ -292,6 +306,9 @@ class HumanoidWalkEnv(gym.Env):
     # ------------------------------------------------------------------ gymnasium API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
+        # The episode's record, for pickling: the random state its reset draws from, then its actions.
+        self._reset_rng = copy.deepcopy(self.np_random)
+        self._episode_actions = []
         self._sim.restore_state(self._snapshot)
         n = self.body.n_joints
         s = self._reset_noise_scale
@@ -304,6 +321,9 @@ class HumanoidWalkEnv(gym.Env):
         self._contacts.reset()
         if self.control == "position":
             self.body.set_position_targets(q)  # hold the start pose until the first action
+            self._command = q
+        else:
+            self._command = np.zeros(n)  # no torque until the first action
         self._state = self.body.read()
         self._obs = self._observation(self._state)
         self._x_velocity = 0.0
@@ -314,11 +334,17 @@ class HumanoidWalkEnv(gym.Env):
 
     def step(self, action):
         action = self._checked_action(action)
+        if len(self._episode_actions) < MAX_REPLAY_STEPS:
+            self._episode_actions.append(action)
+        else:
+            self._reset_rng = None  # too long to record: this episode can no longer be copied
         x_before = self._state.position[0]
         if self.control == "position":
-            self.body.set_position_targets(self._joint_mid + action * self._joint_half)
+            self._command = self._joint_mid + action * self._joint_half
+            self.body.set_position_targets(self._command)
         else:
-            self._torques = (action * self.body.torque_limits).tolist()
+            self._command = action * self.body.torque_limits
+            self._torques = self._command.tolist()
             if not self._torques_by_substep:
                 self.body.set_torques(self._torques)
         self._sim.step(self._before_substep, self._after_substep)
@@ -363,7 +389,44 @@ class HumanoidWalkEnv(gym.Env):
     def close(self) -> None:
         self._sim.close()
 
+    # ------------------------------------------------------------------ pickling and deepcopy
+    def __getstate__(self) -> dict[str, Any]:
+        """The constructor's arguments, the episode so far (the random state at its reset and every
+        action since) and the Python-side state. The PyBullet client itself cannot be pickled: a copy
+        that kept its id shared (or, in another process, missed) the original's physics server.
+        Restoring a saved Bullet world is not enough either: the solver's warm-start impulses are
+        not in it, and the copy drifted 1e-7 per step from the original."""
+        if self._sim.client is None:
+            raise ValueError("cannot pickle a closed HumanoidWalkEnv; pickle it before close()")
+        if self._reset_rng is None and self._episode_actions:
+            raise ValueError(
+                f"cannot pickle a HumanoidWalkEnv more than MAX_REPLAY_STEPS={MAX_REPLAY_STEPS} steps into an "
+                "episode (its copy replays the episode); call reset() first"
+            )
+        python_state = {k: v for k, v in self.__dict__.items() if k not in _REBUILT_ON_UNPICKLE}
+        return {"init_kwargs": self._init_kwargs, "python_state": python_state}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        """Rebuild the env from its arguments, then replay the episode (reset from the recorded random
+        state, the same actions): the env is deterministic, so the copy's world is bit for bit the
+        original's. Then restore the Python-side state (the random generator's current state too)."""
+        self.__init__(**state["init_kwargs"])
+        python_state = state["python_state"]
+        reset_rng = python_state.get("_reset_rng")
+        if reset_rng is not None:
+            self._np_random = copy.deepcopy(reset_rng)
+            self.reset()
+            for action in python_state["_episode_actions"]:
+                self.step(action)
+        self.__dict__.update(python_state)
+
     # ------------------------------------------------------------------ internals
+    def _applied_torques(self, s: BodyState) -> np.ndarray:
+        # PyBullet reports no applied motor torque under TORQUE_CONTROL (always 0): there the
+        # commanded torques, which both the unaided and the aided env apply for the whole control
+        # step, are the applied ones.
+        return self._command if self.control == "torque" else s.joint_torques
+
     def _checked_action(self, action) -> np.ndarray:
         a = np.asarray(action, dtype=np.float64)
         if a.shape != self._action_shape:
@@ -399,10 +462,16 @@ class HumanoidWalkEnv(gym.Env):
             "healthy_reward": self.healthy_reward,
             "left_foot_contact": s.left_contact,
             "right_foot_contact": s.right_contact,
-            "mechanical_power": float(np.abs(s.joint_torques * s.joint_velocities).sum()),
+            "mechanical_power": float(np.abs(self._applied_torques(s) * s.joint_velocities).sum()),
             "foot_contacts": self._contacts.totals(),
             "physics_error": physics_error,
         }
+
+
+#: What belongs to the env's own PyBullet client and is built anew when a pickled env is restored.
+_REBUILT_ON_UNPICKLE = frozenset(
+    {"_sim", "body", "_before_substep", "_after_substep", "_contacts", "_snapshot", "_init_kwargs"}
+)
 
 
 def _finite_state(s: BodyState, obs: np.ndarray) -> bool:
