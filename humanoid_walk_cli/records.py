@@ -16,7 +16,19 @@ if TYPE_CHECKING:
 
 INTERVALS_FILE = "intervals.csv"
 SUMMARY_FILE = "summary.json"
-INTERVAL_FIELDS = ("control_steps", "sim_time", "forward_velocity", "falls_per_min", "cost_of_transport")
+INTERVAL_FIELDS = (
+    "control_steps",
+    "sim_time",
+    "forward_velocity",
+    "falls_per_min",
+    "cost_of_transport",
+    "assist_kp",
+    "assist_torque",
+    "assist_reliance",
+    "assist_positive_work",
+    "assist_negative_work",
+    "cost_of_transport_with_assist",
+)
 
 
 @dataclass
@@ -74,7 +86,8 @@ def read_intervals(path: pathlib.Path) -> dict[str, list[float]]:
     with path.open(newline="") as stream:
         for row in csv.DictReader(stream):
             for name in INTERVAL_FIELDS:
-                columns[name].append(float(row[name]))
+                # Files written before the aid was accounted for lack its columns: NaN there.
+                columns[name].append(float(row.get(name) or "nan"))
     return columns
 
 

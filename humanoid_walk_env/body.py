@@ -142,6 +142,17 @@ class Humanoid:
     def n_joints(self) -> int:
         return len(self.joint_ids)
 
+    def centre_of_mass(self) -> np.ndarray:
+        """The whole body's centre of mass now (world frame, m), from each link's mass and inertial frame."""
+        c = self.client
+        mass = c.getDynamicsInfo(self.body_id, -1)[0]
+        total = mass * np.asarray(c.getBasePositionAndOrientation(self.body_id)[0])  # the base's inertial frame
+        for j in range(c.getNumJoints(self.body_id)):
+            m = c.getDynamicsInfo(self.body_id, j)[0]
+            total += m * np.asarray(c.getLinkState(self.body_id, j)[0])  # [0]: the link's centre of mass
+            mass += m
+        return total / mass
+
     def reset(self, joint_positions: np.ndarray, joint_velocities: np.ndarray) -> None:
         """Put the body back at its start pose with the given joint state."""
         c = self.client

@@ -15,6 +15,8 @@ from humanoid_walk_env.body import MODELS, BodyState, Humanoid, euler_from_quate
 from humanoid_walk_env.foot_contacts import FootContactCounter
 from humanoid_walk_env.sim import Simulation
 
+GRAVITY = 9.81  # m/s^2, as Simulation sets it
+
 #: Ground friction of the registered ids. Bullet combines the ground's and the foot's (1.0)
 #: coefficients to about their product, so these are the contact's friction coefficients.
 HIGH_FRICTION = 1.0
@@ -106,7 +108,13 @@ class HumanoidWalkEnv(gym.Env):
 
     ``info`` of every step and reset holds each term beside ``x_position``, ``y_position``,
     ``x_velocity``, ``torso_z``, ``left_foot_contact``, ``right_foot_contact``, ``mechanical_power``
-    (sum over joints of ``|tau * omega|`` at the end of the step, W) and ``physics_error``.
+    (sum over joints of ``|tau * omega|`` at the end of the step, W) and ``physics_error``; and the
+    balance aid's account (zeros without the aid): ``assist_torque`` (its torque on the torso, world
+    frame x, y, z, mean over the step's physics steps, N m), ``assist_power`` (mean of ``tau . omega``
+    over those steps, W; negative when it brakes), ``assist_positive_power`` (the mean of its positive
+    part, W) and ``assist_kp`` (its roll/pitch stiffness now, N m). ``env.toppling_stiffness`` is
+    gravity's toppling stiffness m g h of the loaded body (N m/rad; h: the start pose's centre of mass),
+    the yardstick of ``docs/balance_aid.md``'s aid reliance.
     ``info["foot_contacts"]`` (``foot_contacts.FootContacts``) counts, since the reset and at the physics
     rate, the steps each foot presses on the ground, double support and flight, and holds the latest
     debounced heel strikes and toe-offs: the gait metrics' input (``docs/gait_lab.md``).
@@ -137,7 +145,7 @@ class HumanoidWalkEnv(gym.Env):
     | physics_hz | 240 | physics steps per second |
     | balance_assist | False | apply the torso's balance aid (``balance_assist.py``) |
     | physics_rate_contacts | True | count foot contacts after every physics step (False: once per control step) |
-    | assist_kp, assist_kd | 1500, 150 | the aid's roll/pitch stiffness and damping |
+    | assist_kp, assist_kd | 1500, 150 | the aid's roll/pitch stiffness and damping (yaw: 300, 30) |
     | forward_reward_weight | 1.0 | weight of the forward velocity |
     | ctrl_cost_weight | 0.0 | weight of ``sum(action ** 2)`` |
     | healthy_reward | 0.0 | reward per step while healthy |
@@ -146,6 +154,9 @@ class HumanoidWalkEnv(gym.Env):
     | reset_noise_scale | 0.01 | scale of the noise on the initial joint state |
     | render_mode | None | "rgb_array" (headless, TinyRenderer) or "human" (PyBullet's GUI) |
     | width, height | 320, 240 | size of rgb_array frames |
+
+    ``env.set_assist(kp, kd)`` changes the aid between episodes (a curriculum lowers it this way;
+    ``docs/balance_aid.md``).
 
     ## Version History
     - v0: initial version. Without the aid, v0 took a control step's physics steps in one ``stepSimulation``
@@ -227,8 +238,10 @@ class HumanoidWalkEnv(gym.Env):
                 self._torques_by_substep = True
             else:
                 self.body.set_motor_force_scale(int(frame_skip))
+        self._assist: BalanceAssist | None = None
         if self.balance_assist:
-            apply_aid = BalanceAssist(kp=assist_kp, kd=assist_kd).hook(self._sim.client, self.body.body_id)
+            self._assist = BalanceAssist(kp=assist_kp, kd=assist_kd)
+            apply_aid = self._assist.hook(self._sim.client, self.body.body_id)
             if control == "torque":
                 # A TORQUE_CONTROL command lasts one stepSimulation call: resend it every physics step.
                 def before_substep() -> None:
@@ -267,11 +280,53 @@ class HumanoidWalkEnv(gym.Env):
 
         self._initial_q = np.clip(np.zeros(n), self.joint_lower, self.joint_upper)
         self.body.reset(self._initial_q, np.zeros(n))
+        #: Height of the centre of mass in the start pose (m), from the loaded links' masses and frames.
+        self.com_height = float(self.body.centre_of_mass()[2])
+        #: Gravity's toppling stiffness m*g*h (N*m per rad of tilt): the yardstick of the aid's reliance.
+        self.toppling_stiffness = self.total_mass * GRAVITY * self.com_height
         self._snapshot = self._sim.save_state()
         self._state: BodyState = self.body.read()
         self._obs = self._observation(self._state)
         self._x_velocity = 0.0
         self._ctrl_cost = 0.0
+        self._assist_torque: tuple[float, float, float] = (0.0, 0.0, 0.0)
+        self._assist_power = self._assist_positive_power = 0.0
+
+    # ------------------------------------------------------------------ the balance aid
+    @property
+    def assist_kp(self) -> float:
+        """The aid's roll/pitch stiffness now (N*m; 0 without the aid). Change it with ``set_assist``."""
+        return self._assist.kp if self._assist is not None else 0.0
+
+    @property
+    def assist_kd(self) -> float:
+        """The aid's roll/pitch damping now (N*m*s/rad; 0 without the aid)."""
+        return self._assist.kd if self._assist is not None else 0.0
+
+    def set_assist(self, assist_kp: float, assist_kd: float | None = None) -> None:
+        """Change the balance aid; it takes effect at the next physics step (call it between episodes).
+
+        The yaw gains follow at the defaults' ratio (``balance_assist.YAW_RATIO``, 0.2), so the whole aid
+        scales and ``set_assist(0)`` switches it off completely. The env keeps stepping physics step by
+        step at kp 0 (as built with the aid). Through wrappers and VecEnvs:
+        ``env.get_wrapper_attr("set_assist")(600)`` or ``vec_env.env_method("set_assist", 600, 60)``.
+
+        :param assist_kp: roll/pitch stiffness, N*m, >= 0
+        :param assist_kd: roll/pitch damping, N*m*s/rad, >= 0; None: ``assist_kp / 10``
+        :raises ValueError: a negative or non-finite gain (naming it), or an aid > 0 for an env built
+            without ``balance_assist`` (its physics steps are not taken one by one)
+        """
+        if assist_kd is None:
+            assist_kd = assist_kp / 10.0 if _is_real(assist_kp) else assist_kp  # a bad kp is named below
+        if self._assist is None:
+            for name, value in (("assist_kp", assist_kp), ("assist_kd", assist_kd)):
+                if not (_is_real(value) and value == 0.0):
+                    raise ValueError(
+                        f"{name}: this env was built with balance_assist=False, so only 0 is allowed, got {value!r}; "
+                        "build it with balance_assist=True to change the aid"
+                    )
+            return
+        self._assist.set_gains(assist_kp, assist_kd)
 
     # ------------------------------------------------------------------ conversions
     def action_to_target(self, action: np.ndarray) -> np.ndarray:
@@ -328,6 +383,10 @@ class HumanoidWalkEnv(gym.Env):
         self._obs = self._observation(self._state)
         self._x_velocity = 0.0
         self._ctrl_cost = 0.0
+        if self._assist is not None:
+            self._assist.clear()
+        self._assist_torque = (0.0, 0.0, 0.0)
+        self._assist_power = self._assist_positive_power = 0.0
         if self.render_mode == "human":
             self.render()
         return self._obs.copy(), self._info(physics_error=False)
@@ -350,6 +409,8 @@ class HumanoidWalkEnv(gym.Env):
         self._sim.step(self._before_substep, self._after_substep)
         if self._after_substep is None:
             self._contacts.sample()  # the control rate: the last physics step's contacts
+        if self._assist is not None:
+            self._assist_torque, self._assist_power, self._assist_positive_power = self._assist.pop_means()
         state = self.body.read()
         obs = self._observation(state)
 
@@ -464,6 +525,10 @@ class HumanoidWalkEnv(gym.Env):
             "right_foot_contact": s.right_contact,
             "mechanical_power": float(np.abs(self._applied_torques(s) * s.joint_velocities).sum()),
             "foot_contacts": self._contacts.totals(),
+            "assist_torque": self._assist_torque,
+            "assist_power": self._assist_power,
+            "assist_positive_power": self._assist_positive_power,
+            "assist_kp": self.assist_kp,
             "physics_error": physics_error,
         }
 

@@ -2,11 +2,18 @@
 minute and mechanical cost of transport, with one SB3 callback and one plain runner that log them under
 the same tensorboard keys."""
 
+from humanoid_walk_env.metrics.assist_tally import AssistTally
 from humanoid_walk_env.metrics.callback import WalkingMetricsCallback
 from humanoid_walk_env.metrics.records_writer import write_records
 from humanoid_walk_env.metrics.runner import run_policy
 from humanoid_walk_env.metrics.walking_metrics import (
+    KEY_ASSIST_KP,
+    KEY_ASSIST_NEGATIVE_WORK,
+    KEY_ASSIST_POSITIVE_WORK,
+    KEY_ASSIST_RELIANCE,
+    KEY_ASSIST_TORQUE,
     KEY_COST_OF_TRANSPORT,
+    KEY_COST_OF_TRANSPORT_WITH_ASSIST,
     KEY_DISTANCE,
     KEY_EPISODE_LENGTH,
     KEY_FALLS_PER_MIN,
@@ -19,11 +26,18 @@ from humanoid_walk_env.metrics.walking_metrics import (
 )
 
 __all__ = [
+    "KEY_ASSIST_KP",
+    "KEY_ASSIST_NEGATIVE_WORK",
+    "KEY_ASSIST_POSITIVE_WORK",
+    "KEY_ASSIST_RELIANCE",
+    "KEY_ASSIST_TORQUE",
     "KEY_COST_OF_TRANSPORT",
+    "KEY_COST_OF_TRANSPORT_WITH_ASSIST",
     "KEY_DISTANCE",
     "KEY_EPISODE_LENGTH",
     "KEY_FALLS_PER_MIN",
     "KEY_FORWARD_VELOCITY",
+    "AssistTally",
     "EpisodeRecord",
     "IntervalRecord",
     "WalkingMetrics",

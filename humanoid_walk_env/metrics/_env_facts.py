@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
@@ -26,6 +27,17 @@ def dt_and_mass(venv: VecEnv) -> tuple[float, float]:
     dt = float(venv.get_attr("dt", indices=[0])[0])
     mass = float(venv.get_attr("total_mass", indices=[0])[0])
     return dt, mass
+
+
+def toppling_stiffness(venv: VecEnv) -> float:
+    """The body's m g h (N*m) of the first env, NaN if the env does not say (the aid reliance's denominator).
+
+    :param venv: a VecEnv over HumanoidWalkEnv instances
+    """
+    # has_attr first: a missing attribute inside a SubprocVecEnv worker kills the worker.
+    if not venv.has_attr("toppling_stiffness"):
+        return math.nan
+    return float(venv.get_attr("toppling_stiffness", indices=[0])[0])
 
 
 def reset_infos(venv: VecEnv) -> list[dict[str, Any]]:

@@ -6,7 +6,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.logger import TensorBoardOutputFormat
 from torch.utils.tensorboard import SummaryWriter
 
-from humanoid_walk_env.metrics._env_facts import dt_and_mass, reset_infos
+from humanoid_walk_env.metrics._env_facts import dt_and_mass, reset_infos, toppling_stiffness
 from humanoid_walk_env.metrics.records_writer import (
     ScalarWriter,
     episode_scalars,
@@ -57,6 +57,7 @@ class WalkingMetricsCallback(BaseCallback):
             n_envs=self.training_env.num_envs,
             interval_seconds=self.interval_seconds,
             count_fall_resets=self.count_fall_resets,
+            toppling_stiffness=toppling_stiffness(self.training_env),
         )
         self.metrics.start(reset_infos(self.training_env))
         self._writer = self._find_writer()

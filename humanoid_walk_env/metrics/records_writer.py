@@ -7,7 +7,13 @@ from collections.abc import Iterable
 from typing import Protocol
 
 from humanoid_walk_env.metrics.walking_metrics import (
+    KEY_ASSIST_KP,
+    KEY_ASSIST_NEGATIVE_WORK,
+    KEY_ASSIST_POSITIVE_WORK,
+    KEY_ASSIST_RELIANCE,
+    KEY_ASSIST_TORQUE,
     KEY_COST_OF_TRANSPORT,
+    KEY_COST_OF_TRANSPORT_WITH_ASSIST,
     KEY_DISTANCE,
     KEY_EPISODE_LENGTH,
     KEY_FALLS_PER_MIN,
@@ -29,8 +35,16 @@ def interval_scalars(record: IntervalRecord) -> dict[str, float]:
     :param record: a finished interval
     """
     scalars = {KEY_FORWARD_VELOCITY: record.forward_velocity, KEY_FALLS_PER_MIN: record.falls_per_min}
-    if not math.isnan(record.cost_of_transport):
-        scalars[KEY_COST_OF_TRANSPORT] = record.cost_of_transport
+    optional = {
+        KEY_COST_OF_TRANSPORT: record.cost_of_transport,
+        KEY_ASSIST_KP: record.assist_kp,
+        KEY_ASSIST_TORQUE: record.assist_torque,
+        KEY_ASSIST_RELIANCE: record.assist_reliance,
+        KEY_ASSIST_POSITIVE_WORK: record.assist_positive_work,
+        KEY_ASSIST_NEGATIVE_WORK: record.assist_negative_work,
+        KEY_COST_OF_TRANSPORT_WITH_ASSIST: record.cost_of_transport_with_assist,
+    }
+    scalars.update({key: value for key, value in optional.items() if not math.isnan(value)})
     return scalars
 
 

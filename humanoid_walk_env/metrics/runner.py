@@ -10,7 +10,7 @@ import numpy as np
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
 from torch.utils.tensorboard import SummaryWriter
 
-from humanoid_walk_env.metrics._env_facts import dt_and_mass, reset_infos
+from humanoid_walk_env.metrics._env_facts import dt_and_mass, reset_infos, toppling_stiffness
 from humanoid_walk_env.metrics.records_writer import write_records
 from humanoid_walk_env.metrics.walking_metrics import WalkingMetrics
 
@@ -60,6 +60,7 @@ def run_policy(
         n_envs=venv.num_envs,
         interval_seconds=interval_seconds,
         count_fall_resets=count_fall_resets,
+        toppling_stiffness=toppling_stiffness(venv),
     )
     writer = SummaryWriter(log_dir) if log_dir is not None else None
     if seed is not None:

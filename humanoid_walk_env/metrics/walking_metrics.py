@@ -14,6 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from humanoid_walk_env.metrics.assist_tally import AssistTally
+
 GRAVITY = 9.81
 
 # The same keys for every agent, so tensorboard overlays random, hand-coded, DQN, PPO and the tree agent.
@@ -22,6 +24,14 @@ KEY_FALLS_PER_MIN = "walk/falls_per_min"
 KEY_COST_OF_TRANSPORT = "walk/cost_of_transport"
 KEY_DISTANCE = "walk/distance"
 KEY_EPISODE_LENGTH = "walk/episode_length"
+KEY_ASSIST_KP = "walk/assist_kp"
+KEY_ASSIST_TORQUE = "walk/assist_torque"
+KEY_ASSIST_RELIANCE = "walk/assist_reliance"
+KEY_ASSIST_POSITIVE_WORK = "walk/assist_positive_work"
+KEY_ASSIST_NEGATIVE_WORK = "walk/assist_negative_work"
+KEY_COST_OF_TRANSPORT_WITH_ASSIST = "walk/assist_cost_of_transport"
+
+_NAN = math.nan
 
 
 @dataclass(frozen=True)
@@ -35,6 +45,12 @@ class IntervalRecord:
     :param cost_of_transport: energy / (m g walked distance); NaN if it walked too little to divide by
     :param walked_distance: forward progress in metres without the reset jumps, summed over envs
     :param energy: mechanical energy in J, sum of |tau * omega| * dt, summed over envs
+    :param assist_kp: the balance aid's mean roll/pitch stiffness over the interval, N*m (0: no aid)
+    :param assist_torque: the aid's mean |roll/pitch torque| per control step, N*m
+    :param assist_reliance: ``assist_torque`` / (m g h); NaN if m g h is unknown
+    :param assist_positive_work: work the aid did on the torso where it pushed along the motion, J (all envs)
+    :param assist_negative_work: work where it braked, J (<= 0, all envs)
+    :param cost_of_transport_with_assist: (energy + the aid's positive work) / (m g walked distance)
     """
 
     control_steps: int
@@ -44,6 +60,12 @@ class IntervalRecord:
     cost_of_transport: float
     walked_distance: float
     energy: float
+    assist_kp: float = _NAN
+    assist_torque: float = _NAN
+    assist_reliance: float = _NAN
+    assist_positive_work: float = _NAN
+    assist_negative_work: float = _NAN
+    cost_of_transport_with_assist: float = _NAN
 
 
 @dataclass(frozen=True)
@@ -56,6 +78,12 @@ class EpisodeRecord:
     :param fell: True if it terminated (a fall), False if it was truncated (time limit)
     :param energy: mechanical energy in J
     :param cost_of_transport: energy / (m g distance); NaN if the distance is too small to divide by
+    :param assist_kp: the balance aid's mean roll/pitch stiffness, N*m (0: no aid)
+    :param assist_torque: the aid's mean |roll/pitch torque| per control step, N*m
+    :param assist_reliance: ``assist_torque`` / (m g h); NaN if m g h is unknown
+    :param assist_positive_work: the aid's positive work, J
+    :param assist_negative_work: the aid's negative work, J (<= 0)
+    :param cost_of_transport_with_assist: (energy + the aid's positive work) / (m g distance)
     """
 
     control_steps: int
@@ -64,6 +92,12 @@ class EpisodeRecord:
     fell: bool
     energy: float
     cost_of_transport: float
+    assist_kp: float = _NAN
+    assist_torque: float = _NAN
+    assist_reliance: float = _NAN
+    assist_positive_work: float = _NAN
+    assist_negative_work: float = _NAN
+    cost_of_transport_with_assist: float = _NAN
 
 
 @dataclass(frozen=True)
@@ -79,6 +113,12 @@ class WalkingSummary:
     :param falls_per_min: falls per minute of simulated time
     :param cost_of_transport: total energy / (m g total walked distance); NaN if it walked too little
     :param walked_distance: total forward progress without reset jumps, metres (all envs)
+    :param assist_kp: the balance aid's mean roll/pitch stiffness, N*m (0: no aid)
+    :param assist_torque: the aid's mean |roll/pitch torque| per control step, N*m
+    :param assist_reliance: ``assist_torque`` / (m g h); NaN if m g h is unknown
+    :param assist_positive_work: the aid's positive work, J (all envs)
+    :param assist_negative_work: the aid's negative work, J (<= 0, all envs)
+    :param cost_of_transport_with_assist: (energy + the aid's positive work) / (m g walked distance)
     """
 
     sim_time: float
@@ -90,6 +130,12 @@ class WalkingSummary:
     falls_per_min: float
     cost_of_transport: float
     walked_distance: float
+    assist_kp: float = _NAN
+    assist_torque: float = _NAN
+    assist_reliance: float = _NAN
+    assist_positive_work: float = _NAN
+    assist_negative_work: float = _NAN
+    cost_of_transport_with_assist: float = _NAN
 
 
 def cost_of_transport(energy: float, total_mass: float, distance: float, min_distance: float) -> float:
@@ -111,7 +157,8 @@ class WalkingMetrics:
 
     Feed it what a VecEnv returns (``infos``, ``dones`` and ``reset_infos``). An info may carry
     ``control_steps`` (how many control steps one agent step spanned, set by the action-repeat wrappers;
-    1 if absent), with ``mechanical_power`` and ``x_velocity`` as means over those steps.
+    1 if absent), with ``mechanical_power``, ``x_velocity`` and the aid's ``assist_*`` as means over those steps.
+    The aid's account (``AssistTally``) is kept per interval, per episode and in total.
 
     Forward velocity follows the paper: the torso's forward progress in each interval divided by its
     duration. After a fall the body is reset to the start, and that jump back counts as (negative)
@@ -123,6 +170,8 @@ class WalkingMetrics:
     :param interval_seconds: length of one velocity interval in simulated seconds per env
     :param count_fall_resets: count the jump back to the start after a fall as progress (the paper's plots)
     :param min_cot_distance: walked distance in metres below which the cost of transport is NaN
+    :param toppling_stiffness: the body's m g h in N*m (``env.unwrapped.toppling_stiffness``), the
+        denominator of the aid reliance; NaN: reliance not computed
     """
 
     def __init__(
@@ -133,6 +182,7 @@ class WalkingMetrics:
         interval_seconds: float = 10.0,
         count_fall_resets: bool = True,
         min_cot_distance: float = 0.1,
+        toppling_stiffness: float = _NAN,
     ) -> None:
         if not dt > 0:
             raise ValueError(f"dt must be > 0 seconds, got {dt}")
@@ -149,6 +199,7 @@ class WalkingMetrics:
         self.n_envs = int(n_envs)
         self.count_fall_resets = bool(count_fall_resets)
         self.min_cot_distance = float(min_cot_distance)
+        self.toppling_stiffness = float(toppling_stiffness)
         # Counting integer control steps (not summing float seconds) keeps interval boundaries exact.
         self.interval_steps = max(1, round(interval_seconds / self.dt))
         self.intervals: list[IntervalRecord] = []
@@ -161,8 +212,10 @@ class WalkingMetrics:
         self._episode_steps = np.zeros(self.n_envs, dtype=np.int64)
         self._episode_energy = np.zeros(self.n_envs)
         self._owed_fall_x = np.full(self.n_envs, np.nan)
+        self._episode_assist = [AssistTally() for _ in range(self.n_envs)]
         self._reset_interval()
         self._total = {"steps": 0, "progress": 0.0, "walked": 0.0, "energy": 0.0, "falls": 0}
+        self._total_assist = AssistTally()
 
     def _reset_interval(self) -> None:
         self._iv_steps = 0
@@ -170,6 +223,7 @@ class WalkingMetrics:
         self._iv_walked = 0.0
         self._iv_energy = 0.0
         self._iv_falls = 0
+        self._iv_assist = AssistTally()
 
     def start(self, reset_infos: Sequence[Mapping[str, Any]] | None) -> None:
         """Record where each env starts (the infos ``reset`` returned); missing positions are inferred later.
@@ -217,6 +271,8 @@ class WalkingMetrics:
             self.control_steps += n
             self._episode_steps[i] += n
             self._episode_energy[i] += energy
+            for tally in (self._iv_assist, self._episode_assist[i], self._total_assist):
+                tally.add(info, n, self.dt)
             self._x_prev[i] = x
             if bool(dones[i]):
                 new_episodes.append(self._end_episode(i, x, info, reset_infos))
@@ -247,6 +303,7 @@ class WalkingMetrics:
             fell=fell,
             energy=energy,
             cost_of_transport=cost_of_transport(energy, self.total_mass, distance, self.min_cot_distance),
+            **self._assist_fields(self._episode_assist[i], energy, distance),
         )
         if fell:
             self._iv_falls += 1
@@ -261,6 +318,7 @@ class WalkingMetrics:
         self._episode_start_x[i] = new_x
         self._episode_steps[i] = 0
         self._episode_energy[i] = 0.0
+        self._episode_assist[i] = AssistTally()
         return record
 
     def _close_interval(self) -> IntervalRecord:
@@ -276,6 +334,7 @@ class WalkingMetrics:
             ),
             walked_distance=self._iv_walked,
             energy=self._iv_energy,
+            **self._assist_fields(self._iv_assist, self._iv_energy, self._iv_walked),
         )
         self.intervals.append(record)
         self._reset_interval()
@@ -298,7 +357,21 @@ class WalkingMetrics:
                 self._total["energy"], self.total_mass, self._total["walked"], self.min_cot_distance
             ),
             walked_distance=float(self._total["walked"]),
+            **self._assist_fields(self._total_assist, self._total["energy"], self._total["walked"]),
         )
+
+    def _assist_fields(self, tally: AssistTally, energy: float, distance: float) -> dict[str, float]:
+        """The aid's fields of a record: its account over the record's steps."""
+        return {
+            "assist_kp": tally.mean_kp(),
+            "assist_torque": tally.mean_torque(),
+            "assist_reliance": tally.reliance(self.toppling_stiffness),
+            "assist_positive_work": tally.positive_work,
+            "assist_negative_work": tally.negative_work,
+            "cost_of_transport_with_assist": cost_of_transport(
+                energy + tally.positive_work, self.total_mass, distance, self.min_cot_distance
+            ),
+        }
 
 
 def _reset_x(reset_infos: Sequence[Mapping[str, Any]] | None, i: int) -> float:

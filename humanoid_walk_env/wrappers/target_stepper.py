@@ -3,11 +3,14 @@ control step, one agent decision held for ``decision_interval`` control steps.
 
 Gymnasium's ``RepeatAction`` is not reused for the repeat: it returns only the last step's info, and
 the walking metrics need the whole repeat (its energy and how many control steps it spanned). Here
-``info["control_steps"]`` is that count and ``mechanical_power`` / ``x_velocity`` are means over it.
+``info["control_steps"]`` is that count and ``mechanical_power`` / ``x_velocity`` are means over it, as are
+the balance aid's ``assist_power``, ``assist_positive_power``, ``assist_torque`` and ``assist_tilt_torque``
+(the mean of ``|(tau_x, tau_y)|``: the norm of the mean torque would hide a torque that changes sign).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any, SupportsFloat
 
@@ -96,6 +99,7 @@ class TargetStepper(gym.Wrapper):
         total_reward = 0.0
         power = 0.0
         x_velocity = 0.0
+        assist_power = assist_positive = tilt = tx = ty = tz = 0.0
         n = 0
         obs = self._last_obs
         terminated = truncated = False
@@ -109,10 +113,21 @@ class TargetStepper(gym.Wrapper):
             total_reward += float(reward)
             power += float(info.get("mechanical_power", 0.0))
             x_velocity += float(info.get("x_velocity", 0.0))
+            torque = info.get("assist_torque")
+            if torque is not None:
+                tx, ty, tz = tx + torque[0], ty + torque[1], tz + torque[2]
+                tilt += math.hypot(torque[0], torque[1])
+                assist_power += info["assist_power"]
+                assist_positive += info["assist_positive_power"]
             n += 1
             if terminated or truncated:
                 break
         info = {**info, "control_steps": n, "mechanical_power": power / n, "x_velocity": x_velocity / n}
+        if "assist_torque" in info:
+            info["assist_torque"] = (tx / n, ty / n, tz / n)
+            info["assist_tilt_torque"] = tilt / n
+            info["assist_power"] = assist_power / n
+            info["assist_positive_power"] = assist_positive / n
         return self._observation(obs), total_reward, terminated, truncated, info
 
     # Hooks. ``_last_obs`` is the inner env's latest observation, the controller's input.
