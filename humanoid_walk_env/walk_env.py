@@ -239,6 +239,7 @@ class HumanoidWalkEnv(gym.Env):
             else:
                 self.body.set_motor_force_scale(int(frame_skip))
         self._assist: BalanceAssist | None = None
+        self._assist_gains: tuple[float, float] | None = None  # set by set_assist
         if self.balance_assist:
             self._assist = BalanceAssist(kp=assist_kp, kd=assist_kd)
             apply_aid = self._assist.hook(self._sim.client, self.body.body_id)
@@ -327,6 +328,7 @@ class HumanoidWalkEnv(gym.Env):
                     )
             return
         self._assist.set_gains(assist_kp, assist_kd)
+        self._assist_gains = (self._assist.kp, self._assist.kd)  # for a pickled copy
 
     # ------------------------------------------------------------------ conversions
     def action_to_target(self, action: np.ndarray) -> np.ndarray:
@@ -473,6 +475,8 @@ class HumanoidWalkEnv(gym.Env):
         original's. Then restore the Python-side state (the random generator's current state too)."""
         self.__init__(**state["init_kwargs"])
         python_state = state["python_state"]
+        if python_state.get("_assist_gains") is not None:
+            self.set_assist(*python_state["_assist_gains"])  # the aid is a hook of the new client: set it anew
         reset_rng = python_state.get("_reset_rng")
         if reset_rng is not None:
             self._np_random = copy.deepcopy(reset_rng)
@@ -535,7 +539,7 @@ class HumanoidWalkEnv(gym.Env):
 
 #: What belongs to the env's own PyBullet client and is built anew when a pickled env is restored.
 _REBUILT_ON_UNPICKLE = frozenset(
-    {"_sim", "body", "_before_substep", "_after_substep", "_contacts", "_snapshot", "_init_kwargs"}
+    {"_sim", "body", "_before_substep", "_after_substep", "_contacts", "_snapshot", "_init_kwargs", "_assist"}
 )
 
 

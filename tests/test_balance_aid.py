@@ -171,3 +171,23 @@ def test_set_assist_on_an_env_built_without_the_aid():
     venv = DummyVecEnv([lambda: gym.make("HumanoidWalk-v0")])
     assert venv.get_attr("assist_kp") == [0.0]
     venv.close()
+
+
+def test_a_pickled_env_keeps_the_aid_it_was_set_to():
+    import pickle
+
+    env = HumanoidWalkEnv(balance_assist=True)
+    env.set_assist(500.0, 40.0)
+    env.reset(seed=2)
+    for _ in range(5):
+        env.step(np.zeros(17, dtype=np.float32))
+    copy = pickle.loads(pickle.dumps(env))
+    assert copy.assist_kp == 500.0 and copy.assist_kd == 40.0
+    _, _, _, _, a = env.step(np.zeros(17, dtype=np.float32))
+    _, _, _, _, b = copy.step(np.zeros(17, dtype=np.float32))
+    assert a["assist_torque"] == b["assist_torque"] and a["x_position"] == b["x_position"]
+    copy.set_assist(0.0)
+    _, _, _, _, b = copy.step(np.zeros(17, dtype=np.float32))
+    assert b["assist_torque"] == (0.0, 0.0, 0.0)  # the copy's own hook follows its set_assist
+    env.close()
+    copy.close()
