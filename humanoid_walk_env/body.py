@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 import math
 import os
+import xml.etree.ElementTree as ElementTree
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,6 +18,7 @@ _ASSETS = os.path.join(os.path.dirname(__file__), "assets")
 #: Selectable bodies: model name -> (MJCF path, whether the file brings a floor of its own).
 MODELS: dict[str, str] = {
     "humanoid17": os.path.join(_ASSETS, "humanoid17.xml"),
+    "humanoid17_v1": os.path.join(_ASSETS, "humanoid17_v1.xml"),
     "humanoid21": os.path.join(pybullet_data.getDataPath(), "mjcf", "humanoid.xml"),
     "humanoid17_noankle": os.path.join(pybullet_data.getDataPath(), "mjcf", "humanoid_symmetric.xml"),
 }
@@ -35,8 +37,13 @@ _TORQUE_LIMITS: tuple[tuple[str, float], ...] = (
     ("elbow", 40.0),
 )
 
-# The head is a sphere of the torso body, 0.19 m above the torso's origin in all three assets.
+# The head is a sphere of the torso body, 0.19 m above the torso's origin in every asset. The
+# head features measure it from the base position PyBullet reports, which is the torso's inertial
+# frame: v0's bodies (frozen) take 0.19 from there, although their inertial frame sits 0.12 m
+# below the origin (PyBullet put it on the uwaist capsule); humanoid17_v1 has an explicit
+# <inertial> and takes the head's true height above it.
 _HEAD_OFFSET = 0.19
+_EXACT_HEAD_MODELS = frozenset({"humanoid17_v1"})
 # Position-motor gains that gave smooth, bounded tracking in the prototype.
 POSITION_GAIN = 0.3
 VELOCITY_GAIN = 1.0
@@ -105,7 +112,11 @@ class Humanoid:
         self.left_foot = self.link_index["left_foot"]
         self.right_foot = self.link_index["right_foot"]
         links = range(-1, client.getNumJoints(self.body_id))
+        _apply_explicit_inertia(client, self.body_id, MODELS[model], self.link_index)
         self.total_mass = float(sum(client.getDynamicsInfo(self.body_id, j)[0] for j in links))
+        self.head_offset = _HEAD_OFFSET
+        if model in _EXACT_HEAD_MODELS:
+            self.head_offset = _HEAD_OFFSET - client.getDynamicsInfo(self.body_id, -1)[3][2]
         for foot in (self.left_foot, self.right_foot):
             client.changeDynamics(self.body_id, foot, lateralFriction=float(foot_friction))
 
@@ -154,8 +165,17 @@ class Humanoid:
         return total / mass
 
     def reset(self, joint_positions: np.ndarray, joint_velocities: np.ndarray) -> None:
-        """Put the body back at its start pose with the given joint state."""
+        """Put the body back at its start pose with the given joint state.
+
+        Bullet keeps a contact manifold per touching pair (its points and their warm-start
+        impulses) across ``restoreState``; where the last episode ended near the ground, stale
+        points seeded the solver and torque-mode episodes diverged by ~1e-5 after another episode
+        ran. Lifting the body clear and running collision detection drops those manifolds, so an
+        episode depends on its seed and actions only.
+        """
         c = self.client
+        c.resetBasePositionAndOrientation(self.body_id, (0.0, 0.0, 100.0), (0.0, 0.0, 0.0, 1.0))
+        c.performCollisionDetection()
         c.resetBasePositionAndOrientation(self.body_id, self.start_position, (0.0, 0.0, 0.0, 1.0))
         c.resetBaseVelocity(self.body_id, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
         for j, q, v in zip(self.joint_ids, joint_positions.tolist(), joint_velocities.tolist()):
@@ -201,9 +221,24 @@ class Humanoid:
         fy = 0.5 * (feet[0][0][1] + feet[1][0][1])
         x, y, z, w = orn
         # The head sits _HEAD_OFFSET along the torso's up axis (third column of its rotation).
-        head_x = pos[0] + _HEAD_OFFSET * 2.0 * (x * z + w * y)
-        head_y = pos[1] + _HEAD_OFFSET * 2.0 * (y * z - w * x)
+        head_x = pos[0] + self.head_offset * 2.0 * (x * z + w * y)
+        head_y = pos[1] + self.head_offset * 2.0 * (y * z - w * x)
         return BodyState(pos, orn, lin, ang, q, dq, tau, left, right, head_x - fx, head_y - fy)
+
+
+def _apply_explicit_inertia(client: BulletClient, body_id: int, path: str, link_index: dict[str, int]) -> None:
+    """Set the ``diaginertia`` of the MJCF's ``<inertial>`` elements, which PyBullet's importer ignores
+    (it keeps their mass, pos and quat but computes the inertia from the geoms about the wrong
+    point). Bodies without an ``<inertial>`` (all of v0's) are left as PyBullet loads them."""
+    root = ElementTree.parse(path).getroot()
+    for body in root.iter("body"):
+        inertial = body.find("inertial")
+        if inertial is None or "diaginertia" not in inertial.attrib:
+            continue
+        name = body.get("name")
+        link = -1 if name == root.find("worldbody/body").get("name") else link_index[name]
+        diagonal = [float(v) for v in inertial.get("diaginertia").split()]
+        client.changeDynamics(body_id, link, localInertiaDiagonal=diagonal)
 
 
 def euler_from_quaternion(q: tuple[float, float, float, float]) -> tuple[float, float, float]:

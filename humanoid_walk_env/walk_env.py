@@ -54,7 +54,9 @@ class HumanoidWalkEnv(gym.Env):
     arm has two shoulder hinges and an elbow. ``model=`` also selects pybullet_data's 21-hinge
     ``humanoid.xml`` (floor removed) or its 17-hinge ``humanoid_symmetric.xml``, which has no ankles.
     Two grounds are registered: ``HumanoidWalk-v0`` (friction 1.0) and ``HumanoidWalkSlippery-v0``
-    (friction 0.1: the feet slide). The physics runs at 240 Hz and the controller at 60 Hz.
+    (friction 0.1: the feet slide). ``HumanoidWalk-v1`` and ``HumanoidWalkSlippery-v1`` use the body
+    ``humanoid17_v1``, built to balance without the aid (see Version History). The physics runs at
+    240 Hz and the controller at 60 Hz.
 
     Joint signs: negative ``hip_y`` swings the foot forward; the knee's range is about -160 to -2
     degrees, negative is flexion; positive ``ankle_y`` points the toe down; ``ankle_y = knee - hip_y``
@@ -137,7 +139,7 @@ class HumanoidWalkEnv(gym.Env):
 
     | argument | default | meaning |
     |---|---|---|
-    | model | "humanoid17" | "humanoid17", "humanoid21" or "humanoid17_noankle" |
+    | model | "humanoid17" (v1: "humanoid17_v1") | "humanoid17", "humanoid17_v1", "humanoid21" or "humanoid17_noankle" |
     | control | "position" | "position" (joint targets) or "torque" |
     | ground_friction | 1.0 (0.1 for Slippery) | lateral friction of the plane, >= 0 |
     | foot_friction | 1.0 | lateral friction of the feet, >= 0 |
@@ -159,6 +161,14 @@ class HumanoidWalkEnv(gym.Env):
     ``docs/balance_aid.md``).
 
     ## Version History
+    - v1: the body ``humanoid17_v1`` (``assets/humanoid17_v1.xml``), still 17 hinges: flat box feet
+      0.25 x 0.09 x 0.05 m with the ankle over the rear third; hip_x -25..+15 degrees (v0: +5);
+      ankle_x about (1, 0, 0) (v0's oblique axis also yawed the foot); hip_z (yaw, +-30 degrees) in
+      place of shoulder2, so ``action_names`` differ from v0's; explicit ``<inertial>`` elements, so
+      the torso's centre of mass (the base position, ``torso_z``) is the geoms' own, 0.155 m above
+      v0's, and the head features measure the head from it. Every reset also drops Bullet's cached
+      contact manifolds (in all versions), so torque-mode episodes no longer depend on the episode
+      before; v0's first-episode numbers are unchanged. Measurements: ``docs/humanoid_walk_v1.md``.
     - v0: initial version. Without the aid, v0 took a control step's physics steps in one ``stepSimulation``
       call (``numSubSteps``), where Bullet caps a position motor's impulse per physics step at its force
       times the whole control step: the motors' effective force cap is ``frame_skip`` times the torque

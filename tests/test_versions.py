@@ -1,0 +1,80 @@
+"""Env versions: v0 stays frozen (its numbers pinned), v1's body is what its asset says, and every
+control mode is deterministic even after another episode ran (real PyBullet)."""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import humanoid_walk_env  # noqa: F401  (registers the ids)
+from baselines import HandCodedGait
+from humanoid_walk_env.walk_env import CONTROL_MODES
+
+
+def test_v0_hand_coded_gait_distance_is_pinned():
+    # Measured on main before v1 existed: 22.2334 m in 1,000 control steps at kp 1500, seed 0.
+    # If this moves, v0 changed: make the change a new version instead.
+    env = gym.make("HumanoidWalk-v0", balance_assist=True, assist_kp=1500.0, assist_kd=150.0)
+    gait = HandCodedGait(env)
+    obs, info = env.reset(seed=0)
+    state = None
+    for step in range(1000):
+        action, state = gait.predict(obs, state, episode_start=np.array([step == 0]))
+        obs, _, terminated, truncated, info = env.step(action)
+        assert not terminated
+    assert truncated
+    assert info["x_position"] == pytest.approx(22.2334, abs=0.01)
+    env.close()
+
+
+def test_v1_body_has_hip_yaw_box_feet_adduction_and_its_mass_where_the_asset_puts_it():
+    env = gym.make("HumanoidWalk-v1").unwrapped
+    names = env.joint_names
+    assert len(names) == 17
+    assert "right_hip_z" in names and "left_hip_z" in names
+    assert not any("shoulder2" in n for n in names)
+    i = names.index("right_hip_x")
+    assert math.degrees(env.joint_upper[i]) == pytest.approx(15.0)
+    c, body = env._sim.client, env.body.body_id
+    # The torso's centre of mass is the three geoms' (0.035 m above its origin), not uwaist's (-0.12).
+    mass, _, inertia, local_pos = c.getDynamicsInfo(body, -1)[:4]
+    assert local_pos[2] == pytest.approx(0.0347, abs=1e-3)
+    assert inertia[2] == pytest.approx(0.0413, abs=1e-3)  # the <inertial>'s, not PyBullet's 0.13
+    # A box foot 0.25 m long with the ankle over its rear third.
+    low, high = c.getAABB(body, env.body.right_foot)
+    assert high[0] - low[0] == pytest.approx(0.25, abs=0.01)
+    assert high[1] - low[1] == pytest.approx(0.09, abs=0.01)
+    ankle_x = c.getLinkState(body, env.body.right_foot)[4][0]
+    assert (ankle_x - low[0]) / (high[0] - low[0]) == pytest.approx(1 / 3, abs=0.02)
+    assert env.total_mass == pytest.approx(40.8, abs=0.1)
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", ["HumanoidWalk-v0", "HumanoidWalk-v1"])
+@pytest.mark.parametrize("control", CONTROL_MODES)
+def test_same_seed_and_actions_are_bit_identical_after_another_episode(env_id, control):
+    # One physics step per control step makes the episode long enough to reach foot contacts,
+    # where stale contact manifolds used to leak from one episode into the next (torque mode).
+    env = gym.make(env_id, control=control, frame_skip=1).unwrapped
+    rng = np.random.default_rng(1)
+    actions = rng.uniform(-0.05, 0.05, (300, env.action_space.shape[0])).astype(np.float32)
+
+    def run(seed, acts):
+        out = [env.reset(seed=seed)[0]]
+        for a in acts:
+            obs, _, terminated, _, _ = env.step(a)
+            out.append(obs)
+            if terminated:
+                break
+        return np.array(out)
+
+    first = run(0, actions)
+    for other in range(4):  # episodes of another seed and wild actions in between
+        run(other + 3, rng.uniform(-1, 1, (300, env.action_space.shape[0])).astype(np.float32))
+        again = run(0, actions)
+        assert again.shape == first.shape
+        np.testing.assert_array_equal(again, first)
+    env.close()
