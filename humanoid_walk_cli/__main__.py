@@ -14,7 +14,7 @@ from typing import Any
 
 from humanoid_walk_cli.algos import ALGOS
 from humanoid_walk_cli.compare.queue import add_queue_arguments
-from humanoid_walk_cli.envs import ENV_IDS, VEC_ENVS
+from humanoid_walk_cli.envs import COMPARE_ENV_IDS, ENV_IDS, VEC_ENVS
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
 from humanoid_walk_cli.tune.command import add_tune_parser, run_tune
 
@@ -77,7 +77,9 @@ def build_parser() -> argparse.ArgumentParser:
     enjoy.add_argument("--seed", type=int, default=0)
 
     comp = sub.add_parser("compare", help="every agent on both grounds over seeds: figure, results.md/.csv")
-    comp.add_argument("--envs", nargs="+", default=None, help=f"default: {' '.join(ENV_IDS)}")
+    comp.add_argument(
+        "--envs", nargs="+", default=None, help=f"default: {' '.join(COMPARE_ENV_IDS)}; any of {' '.join(ENV_IDS)}"
+    )
     comp.add_argument("--algos", nargs="+", default=None, help=f"'all' or some of: {' '.join(ALGOS)}")
     comp.add_argument("--seeds", type=int, default=None, help="runs per agent and ground (default 3)")
     comp.add_argument(

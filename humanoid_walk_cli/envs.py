@@ -19,6 +19,8 @@ if TYPE_CHECKING:
     from stable_baselines3.common.vec_env import VecEnv
 
 ENV_IDS: tuple[str, ...] = tuple(humanoid_walk_env.ENV_IDS)
+#: What ``compare`` runs by default: both grounds of v0, the paper's body (``--envs`` picks v1's).
+COMPARE_ENV_IDS: tuple[str, ...] = ("HumanoidWalk-v0", "HumanoidWalkSlippery-v0")
 VEC_ENVS = ("dummy", "subproc")
 # Short names a user may type; the env's own argument names work too.
 ENV_KWARG_ALIASES = {"friction": "ground_friction", "assist": "balance_assist"}

@@ -18,7 +18,7 @@ from typing import Any
 from tqdm import tqdm
 
 from humanoid_walk_cli.algos import ALGOS, get_algo
-from humanoid_walk_cli.envs import ENV_IDS, check_env_id, make_env
+from humanoid_walk_cli.envs import COMPARE_ENV_IDS, check_env_id, make_env
 from humanoid_walk_cli.parsing import UsageError
 from humanoid_walk_cli.records import INTERVALS_FILE, RunSummary, read_intervals
 from humanoid_walk_cli.results import rows, write_csv, write_markdown
@@ -43,7 +43,7 @@ class CompareConfig:
     :param command: the command line, written into results.md
     """
 
-    envs: Sequence[str] = ENV_IDS
+    envs: Sequence[str] = COMPARE_ENV_IDS
     algos: Sequence[str] = tuple(ALGOS)
     seeds: int = 3
     control_steps: int = 30_000

@@ -40,3 +40,10 @@ HumanoidWalk-v0: &humanoid
 
 HumanoidWalkSlippery-v0:
   <<: *humanoid
+
+# v1 (body humanoid17_v1): the same settings, not yet tuned for the new body.
+HumanoidWalk-v1:
+  <<: *humanoid
+
+HumanoidWalkSlippery-v1:
+  <<: *humanoid

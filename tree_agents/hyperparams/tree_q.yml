@@ -24,6 +24,13 @@ HumanoidWalk-v0: &humanoid
 HumanoidWalkSlippery-v0:
   <<: *humanoid
 
+# v1 (body humanoid17_v1): the same settings, not yet tuned for the new body.
+HumanoidWalk-v1:
+  <<: *humanoid
+
+HumanoidWalkSlippery-v1:
+  <<: *humanoid
+
 CartPole-v1:
   n_timesteps: !!float 2e4
   policy: 'TreeQPolicy'
