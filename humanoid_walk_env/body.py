@@ -43,7 +43,9 @@ _TORQUE_LIMITS: tuple[tuple[str, float], ...] = (
 # below the origin (PyBullet put it on the uwaist capsule); humanoid17_v1 has an explicit
 # <inertial> and takes the head's true height above it.
 _HEAD_OFFSET = 0.19
-_EXACT_HEAD_MODELS = frozenset({"humanoid17_v1"})
+#: The bodies of v0 and before, whose quirks are frozen with their numbers (the head offset; the
+#: motor cap of unaided stepping, walk_env's Version History). Newer bodies get neither.
+V0_MODELS = frozenset({"humanoid17", "humanoid21", "humanoid17_noankle"})
 # Position-motor gains that gave smooth, bounded tracking in the prototype.
 POSITION_GAIN = 0.3
 VELOCITY_GAIN = 1.0
@@ -115,7 +117,7 @@ class Humanoid:
         _apply_explicit_inertia(client, self.body_id, MODELS[model], self.link_index)
         self.total_mass = float(sum(client.getDynamicsInfo(self.body_id, j)[0] for j in links))
         self.head_offset = _HEAD_OFFSET
-        if model in _EXACT_HEAD_MODELS:
+        if model not in V0_MODELS:
             self.head_offset = _HEAD_OFFSET - client.getDynamicsInfo(self.body_id, -1)[3][2]
         for foot in (self.left_foot, self.right_foot):
             client.changeDynamics(self.body_id, foot, lateralFriction=float(foot_friction))

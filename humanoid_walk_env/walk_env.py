@@ -11,7 +11,7 @@ import numpy as np
 from gymnasium import spaces
 
 from humanoid_walk_env.balance_assist import BalanceAssist
-from humanoid_walk_env.body import MODELS, BodyState, Humanoid, euler_from_quaternion
+from humanoid_walk_env.body import MODELS, V0_MODELS, BodyState, Humanoid, euler_from_quaternion
 from humanoid_walk_env.foot_contacts import FootContactCounter
 from humanoid_walk_env.sim import Simulation
 
@@ -166,7 +166,8 @@ class HumanoidWalkEnv(gym.Env):
       ankle_x about (1, 0, 0) (v0's oblique axis also yawed the foot); hip_z (yaw, +-30 degrees) in
       place of shoulder2, so ``action_names`` differ from v0's; explicit ``<inertial>`` elements, so
       the torso's centre of mass (the base position, ``torso_z``) is the geoms' own, 0.155 m above
-      v0's, and the head features measure the head from it. Every reset also drops Bullet's cached
+      v0's, and the head features measure the head from it; the position motors' force is capped at
+      the torque limits with or without the aid (v0 unaided: 4x). Every reset also drops Bullet's cached
       contact manifolds (in all versions), so torque-mode episodes no longer depend on the episode
       before; v0's first-episode numbers are unchanged. Measurements: ``docs/humanoid_walk_v1.md``.
     - v0: initial version. Without the aid, v0 took a control step's physics steps in one ``stepSimulation``
@@ -246,7 +247,7 @@ class HumanoidWalkEnv(gym.Env):
                 # Bullet adds up torque commands until the next physics step: sent only here, once each.
                 self._before_substep = lambda: self.body.set_torques(self._torques)
                 self._torques_by_substep = True
-            else:
+            elif model in V0_MODELS:  # v1's motors are capped at the torque limits, aided or not
                 self.body.set_motor_force_scale(int(frame_skip))
         self._assist: BalanceAssist | None = None
         self._assist_gains: tuple[float, float] | None = None  # set by set_assist

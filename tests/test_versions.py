@@ -78,3 +78,10 @@ def test_same_seed_and_actions_are_bit_identical_after_another_episode(env_id, c
         assert again.shape == first.shape
         np.testing.assert_array_equal(again, first)
     env.close()
+
+
+def test_v1_position_motors_are_capped_at_the_torque_limits_with_or_without_the_aid():
+    for aid in (False, True):
+        env = gym.make("HumanoidWalk-v1", balance_assist=aid).unwrapped
+        np.testing.assert_array_equal(env.body._forces, env.body.torque_limits)
+        env.close()
