@@ -47,8 +47,13 @@ class WalkingMetricsCallback(BaseCallback):
         self._own_writer: SummaryWriter | None = None
 
     def _on_training_start(self) -> None:
-        # A second learn() call on the same model continues the same envs: keep counting.
         if self.metrics is not None and self.metrics.n_envs == self.training_env.num_envs:
+            # A second learn() call on the same model: keep counting intervals and episodes. With
+            # ``reset_num_timesteps=True`` (SB3's default) learn() has reset the envs, so the episodes
+            # in flight are gone: restart them from the new reset positions, or the first step would
+            # count the jump back from the old episode's position as progress.
+            if self.locals.get("reset_num_timesteps", False) or self.model.num_timesteps == 0:
+                self.metrics.start(reset_infos(self.training_env))
             return
         dt, mass = dt_and_mass(self.training_env)
         self.metrics = WalkingMetrics(

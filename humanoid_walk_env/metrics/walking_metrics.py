@@ -228,12 +228,18 @@ class WalkingMetrics:
     def start(self, reset_infos: Sequence[Mapping[str, Any]] | None) -> None:
         """Record where each env starts (the infos ``reset`` returned); missing positions are inferred later.
 
+        Also the call for envs reset by hand mid-way (e.g. a second ``learn()``): the unfinished
+        episodes are dropped, neither recorded nor counted as progress or falls; the finished
+        records, the current interval and a finished fall's jump back (still owed) stay.
+
         :param reset_infos: one reset info per env, or None
         """
         for i in range(self.n_envs):
             x = _reset_x(reset_infos, i)
             self._x_prev[i] = x
             self._episode_start_x[i] = x
+        self._episode_steps[:] = 0
+        self._episode_energy[:] = 0.0
 
     def update(
         self,
