@@ -168,9 +168,39 @@ def test_options_past_the_paper_run():
     assert np.count_nonzero(model.q_table) > 0
 
 
+def test_balance_inputs_and_a_richer_state_run_both_phases():
+    model = NNDelayedQ(
+        "NNDelayedQPolicy",
+        "HumanoidWalk-v0",
+        seed=2,
+        net_inputs="balance",
+        state_bins="balance",
+        net_output="target",
+        phase_encoding="sincos",
+        imitation_chunk_size=300,
+        walking_metrics=False,
+    )
+    # sin/cos phase, 2 contacts, 8 balance entries (target nets leave the joint angles out)
+    assert model.reader.n_inputs == 12
+    assert model.encoder.n_states == model.encoder.gait.n_states * 3**4
+    model.learn(1200, imitation_fraction=0.5)
+    assert model.imitation_done
+    assert np.count_nonzero(model.q_table) > 0
+    # The paper's nets keep their 9 inputs beside the option.
+    paper = NNDelayedQ("NNDelayedQPolicy", "HumanoidWalk-v0", net_inputs="paper", _init_setup_model=True)
+    assert paper.reader.n_inputs == 9
+    obs = model.get_env().reset()
+    states = model.encoder.encode(obs)
+    assert np.all((0 <= states) & (states < model.encoder.n_states))
+
+
 @pytest.mark.parametrize(
     ("kwargs", "argument"),
     [
+        ({"net_inputs": "vision"}, "net_inputs"),
+        ({"state_bins": "everything"}, "state_bins"),
+        ({"state_bins": {"torso_pitch": (0.2, 0.1)}}, "state_bins"),
+        ({"state_bins": {"no_such_entry": (0.0,)}}, "state_bins"),
         ({"delay": 0}, "delay"),
         ({"delay": 2.5}, "delay"),
         ({"joints": ["right_hip_y", "no_such_joint"]}, "joints"),

@@ -168,3 +168,25 @@ def test_output_range_sets_offset_and_scale():
             nets.biases[-1].fill_(bias)  # saturate the tanh at either end
             out = nets.predict_steps(x)[0, 1]
             np.testing.assert_allclose(out, high if high is not None else low, atol=1e-6)
+
+
+def test_q_state_crosses_the_papers_state_with_extra_bins():
+    from tree_agents.nn_delayed_q.q_state import QStateEncoder
+
+    names = ["torso_pitch", "torso_wy", "left_foot_contact", "right_foot_contact", "head_forward", "head_lateral",
+             "cycle_phase"]  # fmt: skip
+    paper = QStateEncoder(names, cycle_steps=60, phase_bin_steps=10)
+    richer = QStateEncoder(names, 60, 10, state_bins={"torso_pitch": (-0.1, 0.1), "torso_wy": (0.0,)})
+    assert richer.n_states == paper.n_states * 3 * 2
+    obs = np.array(
+        [
+            [0.0, -1.0, 1.0, 0.0, 0.1, -0.1, 0.55],  # upright, pitching back
+            [0.2, 1.0, 1.0, 0.0, 0.1, -0.1, 0.55],  # same gait state, leaning forward and pitching forward
+        ]
+    )
+    gait = paper.encode(obs)
+    assert gait[0] == gait[1]
+    np.testing.assert_array_equal(richer.encode(obs), gait * 6 + np.array([1 * 2 + 0, 2 * 2 + 1]))
+    # The older lean_thresholds spelling is the torso_pitch entry.
+    lean = QStateEncoder(names, 60, 10, lean_thresholds=(-0.1, 0.1))
+    np.testing.assert_array_equal(lean.encode(obs), gait * 3 + np.array([1, 2]))

@@ -224,3 +224,84 @@ def test_gait_state_encoder_reads_the_named_indices(base_env):
     assert 0 <= int(encoder.encode(real_obs)) < encoder.n_states
     with pytest.raises(ValueError, match="cycle_phase"):
         GaitStateEncoder(base_env.unwrapped.observation_names)
+
+
+# --- ControllerCommandActions: a learner chooses what a controller does next --------------------------
+
+
+def commanded_env(**kwargs) -> gym.Env:
+    from baselines.gait_commands import wrap_gait_commands
+
+    return wrap_gait_commands(make_env(), controller="hand-coded", **kwargs)
+
+
+@pytest.mark.filterwarnings("ignore:.*infinity:UserWarning", "ignore:.*different from the unwrapped:UserWarning")
+@pytest.mark.parametrize("append_command", [True, False])
+def test_controller_commands_pass_gymnasium_and_sb3_checkers(append_command):
+    env = commanded_env(decision_interval=4, append_command=append_command)
+    gym_check_env(env, skip_render_check=True)
+    sb3_check_env(env, warn=False)
+    env.close()
+
+
+def test_controller_command_zero_replays_the_controller_and_commands_change_the_walk():
+    from baselines import HandCodedGait
+
+    env = commanded_env(decision_interval=10)
+    assert env.action_space == gym.spaces.Discrete(5)
+    assert env.observation_names[-2:] == ("command_cadence", "command_stride")
+    obs, info = env.reset(seed=0)
+    np.testing.assert_allclose(obs[-2:], [1.0, 1.0])
+    # Command 0 (cadence 1, stride 1) is the hand-coded gait, step for step.
+    plain = make_env()
+    gait = HandCodedGait(plain)
+    plain_obs, _ = plain.reset(seed=0)
+    state = None
+    for _ in range(3):
+        obs, _, _, _, info = env.step(0)
+        assert info["control_steps"] == 10 and info["command"] == 0
+        for _ in range(10):
+            action, state = gait.predict(plain_obs, state)
+            plain_obs, *_ = plain.step(action)
+    np.testing.assert_array_equal(obs[:-2], plain_obs)
+    # A faster cadence (command 2) walks further than a slower one (command 1) in the same time.
+    distance = {}
+    for command in (1, 2):
+        env.reset(seed=0)
+        for _ in range(30):
+            _, _, terminated, _, info = env.step(command)
+            assert not terminated
+        distance[command] = info["x_position"]
+    assert distance[2] > distance[1] + 0.5
+    plain.close()
+    env.close()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "argument"),
+    [
+        ({"commands": []}, "commands"),
+        ({"commands": {"cadence": 1.0}}, "commands"),
+        ({"commands": [{"cadence": 1.0}, {"stride": 1.0}]}, "commands"),
+        ({"commands": [{"speed": 1.0}]}, "commands"),
+        ({"commands": [{"cadence": float("nan")}]}, "commands"),
+        ({"commands": [{"cadence": "fast"}]}, "commands"),
+        ({"decision_interval": 0}, "decision_interval"),
+        ({"initial_command": 5}, "initial_command"),
+        ({"controller": "ballet"}, "controller"),
+    ],
+)
+def test_controller_commands_bad_arguments_raise_value_error_naming_them(kwargs, argument):
+    from baselines.gait_commands import wrap_gait_commands
+
+    env = make_env()
+    with pytest.raises(ValueError, match=argument):
+        wrap_gait_commands(env, **{"controller": "hand-coded", **kwargs})
+    env.close()
+
+
+def test_controller_commands_refuse_a_controller_without_the_protocol(base_env):
+    from humanoid_walk_env.wrappers import ControllerCommandActions
+
+    with pytest.raises(ValueError, match="controller"):
+        ControllerCommandActions(base_env, object(), [{"target_speed": 1.0}])

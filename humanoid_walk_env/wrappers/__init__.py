@@ -1,5 +1,11 @@
-"""Discrete-action wrappers for HumanoidWalkEnv and the paper's discrete gait state."""
+"""Discrete-action wrappers for HumanoidWalkEnv (postures, joint steps, scaled controller steps, controller
+commands) and the paper's discrete gait state."""
 
+from humanoid_walk_env.wrappers.controller_commands import (
+    COMMAND_PREFIX,
+    CommandedController,
+    ControllerCommandActions,
+)
 from humanoid_walk_env.wrappers.discrete_state import (
     BOTH_FEET,
     LEFT_FOOT,
@@ -22,11 +28,14 @@ from humanoid_walk_env.wrappers.target_stepper import TargetStepper
 
 __all__ = [
     "BOTH_FEET",
+    "COMMAND_PREFIX",
     "LEFT_FOOT",
     "NO_FOOT",
     "PHASE_NAME",
     "RIGHT_FOOT",
     "SAGITTAL_LEG_JOINTS",
+    "CommandedController",
+    "ControllerCommandActions",
     "GaitStateEncoder",
     "JointController",
     "JointDeltaActions",

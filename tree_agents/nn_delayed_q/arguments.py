@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from tree_agents.nn_delayed_q.controller import NET_OUTPUTS
+from tree_agents.nn_delayed_q.controller import NET_INPUTS, NET_OUTPUTS
 from tree_agents.nn_delayed_q.nets import n_phase_features
 
 
@@ -42,6 +42,16 @@ def check_net_output(net_output: str) -> str:
     if net_output not in NET_OUTPUTS:
         raise ValueError(f"net_output must be one of {NET_OUTPUTS}, got {net_output!r}")
     return net_output
+
+
+def check_net_inputs(net_inputs: str) -> str:
+    """One of ``NET_INPUTS``.
+
+    :param net_inputs: the nets' input set
+    """
+    if net_inputs not in NET_INPUTS:
+        raise ValueError(f"net_inputs must be one of {NET_INPUTS}, got {net_inputs!r}")
+    return net_inputs
 
 
 def check_scales(scales: Sequence[float] | None) -> None:

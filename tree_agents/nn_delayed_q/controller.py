@@ -10,11 +10,27 @@ import numpy as np
 from humanoid_walk_env.wrappers import JointController
 from tree_agents.nn_delayed_q.nets import JointNets, n_phase_features, net_features
 
+#: The nets' input sets: the paper's (phase, foot contacts, joint angles), or those plus what a balance
+#: controller's feedback reads (torso tilt and its rate, the torso's velocity, the head over the feet,
+#: the observation's stand-in for the centre of mass relative to the support), each scaled to about
+#: [-1, 1] in a walk so that no input swamps the sigmoids.
+NET_INPUTS = ("paper", "balance")
+BALANCE_INPUTS = {
+    "torso_roll": 5.0,
+    "torso_pitch": 5.0,
+    "torso_wx": 1.0,
+    "torso_wy": 1.0,
+    "torso_vx": 1.0,
+    "torso_vy": 1.0,
+    "head_forward": 5.0,
+    "head_lateral": 5.0,
+}
+
 
 class FeatureReader:
     """
-    Reads the nets' inputs (cycle phase, foot contacts, the controlled joints' angles) out of
-    observations by name.
+    Reads the nets' inputs (cycle phase, foot contacts, the controlled joints' angles, and with
+    ``net_inputs="balance"`` the balance entries of ``BALANCE_INPUTS``) out of observations by name.
 
     :param observation_names: the env's observation names (a trailing ``cycle_phase`` is fine: the
         indices read here come before it)
@@ -24,6 +40,8 @@ class FeatureReader:
         the phase alone. Nets that predict targets go without: a joint's measured angle is nearly its
         last target, so they would learn to copy it and the difference between two phases' outputs
         would vanish; and inputs that change during a cycle break the telescoping of its steps.
+    :param net_inputs: ``"paper"`` or ``"balance"`` (adds the foot contacts, whatever ``joint_angles``,
+        and the balance entries: the feedback a teacher that balances acts on)
     """
 
     def __init__(
@@ -32,17 +50,29 @@ class FeatureReader:
         joints: Sequence[str],
         phase_encoding: str,
         joint_angles: bool = True,
+        net_inputs: str = "paper",
     ) -> None:
+        if net_inputs not in NET_INPUTS:
+            raise ValueError(f"net_inputs must be one of {NET_INPUTS}, got {net_inputs!r}")
         names = list(observation_names)
         wanted = ["left_foot_contact", "right_foot_contact", *(f"{j}_pos" for j in joints)]
-        missing = [n for n in wanted if n not in names]
+        balance = list(BALANCE_INPUTS) if net_inputs == "balance" else []
+        missing = [n for n in [*wanted, *balance] if n not in names]
         if missing:
             raise ValueError(f"observation_names lacks {missing}")
         self.phase_encoding = phase_encoding
         self.joint_angles = bool(joint_angles)
-        self.n_inputs = n_phase_features(phase_encoding) + (2 + len(joints) if self.joint_angles else 0)
+        self.net_inputs = net_inputs
+        self._n_phase = n_phase_features(phase_encoding)
         self._left, self._right = names.index(wanted[0]), names.index(wanted[1])
         self._pos = np.array([names.index(n) for n in wanted[2:]], dtype=np.int64)
+        self._balance = np.array([names.index(n) for n in balance], dtype=np.int64)
+        self._balance_scale = np.array([BALANCE_INPUTS[n] for n in balance], dtype=np.float64)
+        if self.joint_angles:
+            base = 2 + len(joints)
+        else:
+            base = 2 if balance else 0  # contacts come with the balance inputs
+        self.n_inputs = self._n_phase + base + len(balance)
 
     def features(self, observation: np.ndarray, phase: np.ndarray | float) -> np.ndarray:
         """
@@ -53,7 +83,12 @@ class FeatureReader:
         obs = np.atleast_2d(np.asarray(observation))
         phase = np.broadcast_to(np.asarray(phase, dtype=np.float64).reshape(-1), (len(obs),))
         x = net_features(phase, obs[:, self._left], obs[:, self._right], obs[:, self._pos], self.phase_encoding)
-        return x if self.joint_angles else x[:, : n_phase_features(self.phase_encoding)]
+        if not self.joint_angles:
+            x = x[:, : self._n_phase + (2 if len(self._balance) else 0)]
+        if len(self._balance) == 0:
+            return x
+        extra = (obs[:, self._balance].astype(np.float64) * self._balance_scale).astype(np.float32)
+        return np.concatenate([x, extra], axis=1)
 
 
 NET_OUTPUTS = ("step", "target")

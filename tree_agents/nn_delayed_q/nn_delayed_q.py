@@ -16,7 +16,7 @@ module (``imitation_loop``, ``delayed_q_loop``), the env's wrapping and reading 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, ClassVar, TypeVar
 
 import gymnasium as gym
@@ -38,14 +38,20 @@ from tree_agents.common import (
     epsilon_greedy_actions,
     exploration_schedule,
 )
-from tree_agents.nn_delayed_q.arguments import check_hidden_sizes, check_net_output, check_phase_encoding, check_scales
+from tree_agents.nn_delayed_q.arguments import (
+    check_hidden_sizes,
+    check_net_inputs,
+    check_net_output,
+    check_phase_encoding,
+    check_scales,
+)
 from tree_agents.nn_delayed_q.controller import FeatureReader, NetController
 from tree_agents.nn_delayed_q.delayed_q import encode_joint_actions
 from tree_agents.nn_delayed_q.delayed_q_loop import run_delayed_q_learning
 from tree_agents.nn_delayed_q.imitation_loop import run_imitation
 from tree_agents.nn_delayed_q.make_env import is_scaled, read_scaled_env, wrap_for_nn_delayed_q
 from tree_agents.nn_delayed_q.policies import NNDelayedQPolicy
-from tree_agents.nn_delayed_q.q_state import QStateEncoder
+from tree_agents.nn_delayed_q.q_state import QStateEncoder, resolve_state_bins
 
 SelfNNDelayedQ = TypeVar("SelfNNDelayedQ", bound="NNDelayedQ")
 
@@ -86,6 +92,12 @@ class NNDelayedQ(BaseAlgorithm):
     :param phase_bin_steps: control steps per cycle-phase bin of the Q-state (the paper: 10)
     :param lean_thresholds: torso pitch thresholds (rad) that add the lean to the Q-state, or None
         (the paper's state)
+    :param state_bins: more of the observation in the Q-state: ``"paper"`` or None (the paper's
+        phase bin x contacts x head vs feet), ``"balance"`` (crossed with the torso's pitch, roll and
+        their rates, 3 bins each), or a mapping observation name -> increasing thresholds
+    :param net_inputs: the nets' inputs, ``"paper"`` (phase, contacts, joint angles: the paper's 9
+        inputs with ``phase_encoding="linear"``) or ``"balance"`` (also the torso's tilt, tilt rate and
+        velocity and the head over the feet: what a teacher that balances acts on)
     :param teacher: the controller to imitate when wrapping a raw env (default: the hand-coded gait)
     :param joints: the joints the nets drive (default: the six sagittal hip, knee and ankle joints)
     :param scales: the scales a Q action picks among (default: the paper's (0.8, 1.0, 1.2)); must
@@ -130,6 +142,8 @@ class NNDelayedQ(BaseAlgorithm):
         net_output: str = "step",
         phase_bin_steps: int = 10,
         lean_thresholds: Sequence[float] | None = None,
+        state_bins: str | Mapping[str, Sequence[float]] | None = None,
+        net_inputs: str = "paper",
         teacher: Any = None,
         joints: Sequence[str] | None = None,
         scales: Sequence[float] | None = None,
@@ -167,6 +181,10 @@ class NNDelayedQ(BaseAlgorithm):
         self.net_output = check_net_output(net_output)
         self.phase_bin_steps = check_int("phase_bin_steps", phase_bin_steps, 1)
         self.lean_thresholds = None if lean_thresholds is None else tuple(float(t) for t in lean_thresholds)
+        # Checked now (names against the env come in _setup_model); kept as given, so that saving is plain.
+        resolve_state_bins(state_bins, self.lean_thresholds)
+        self.state_bins = state_bins if state_bins is None or isinstance(state_bins, str) else dict(state_bins)
+        self.net_inputs = check_net_inputs(net_inputs)
         check_scales(scales)
         self.walking_metrics = bool(walking_metrics)
 
@@ -228,7 +246,11 @@ class NNDelayedQ(BaseAlgorithm):
         self.set_random_seed(self.seed)
         self._rng = np.random.default_rng(self.seed)
         self.reader = FeatureReader(
-            self.observation_names, self.joint_names, self.phase_encoding, joint_angles=self.net_output == "step"
+            self.observation_names,
+            self.joint_names,
+            self.phase_encoding,
+            joint_angles=self.net_output == "step",
+            net_inputs=getattr(self, "net_inputs", "paper"),  # models saved before the option: the paper's
         )
         self.policy = self.policy_class(  # type: ignore[assignment]
             self.observation_space,
@@ -240,7 +262,11 @@ class NNDelayedQ(BaseAlgorithm):
             **self.policy_kwargs,
         ).to(self.device)
         self.encoder = QStateEncoder(
-            self.observation_names, self.cycle_steps, self.phase_bin_steps, self.lean_thresholds
+            self.observation_names,
+            self.cycle_steps,
+            self.phase_bin_steps,
+            self.lean_thresholds,
+            getattr(self, "state_bins", None),
         )
         n_scales, n_joints = len(self.scales), len(self.joint_names)
         n_heads, n_actions = (1, n_scales**n_joints) if self.coordinated else (n_joints, n_scales)

@@ -1,0 +1,188 @@
+"""Controllers a learner can steer through ``humanoid_walk_env.wrappers.ControllerCommandActions``, and the
+env wrapper factory the CLI's YAML files name (``baselines.gait_commands.wrap_gait_commands``).
+
+- :class:`CommandedGait`: the hand-coded gait with a per-decision cadence and stride (open loop: on v0
+  it walks only with the aid; it is the stand-in until a balancing controller takes its place).
+- :class:`CommandedBalancedGait`: ``baselines.BalancedGait`` (issue 11) with a per-decision target speed,
+  wrapped from outside through its public ``target_speed``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.vec_env import VecEnv
+
+from baselines._joint_space import JointSpace
+from humanoid_walk_env.gait_pattern import BoundGait, GaitPattern
+from humanoid_walk_env.wrappers import ControllerCommandActions
+
+
+def _check_command(command: Mapping[str, float], allowed: Sequence[str]) -> dict[str, float]:
+    if not isinstance(command, Mapping):
+        raise ValueError(f"command must be a mapping name -> value, got {command!r}")
+    unknown = [name for name in command if name not in allowed]
+    if unknown:
+        raise ValueError(f"command has unknown names {unknown}; allowed: {list(allowed)}")
+    out = {name: float(value) for name, value in command.items()}
+    bad = {name: value for name, value in out.items() if not np.isfinite(value) or value <= 0}
+    if bad:
+        raise ValueError(f"command values must be finite and > 0, got {bad}")
+    return out
+
+
+class CommandedGait:
+    """The hand-coded gait (:class:`humanoid_walk_env.gait_pattern.GaitPattern`) with two commands:
+
+    - ``cadence``: the cycle's rate relative to ``cycle_steps`` (1.0: one cycle per ``cycle_steps``);
+    - ``stride``: the hip_y swing amplitude relative to the pattern's.
+
+    ``predict``'s state is each env's cycle phase in [0, 1) (a float, since the cadence may change
+    mid-cycle), restarted at 0 where ``episode_start``.
+
+    :param env: the env it acts in (position control), or a VecEnv of them
+    :param cycle_steps: control steps per cycle at cadence 1.0; None: 1 s of simulated time
+    :param pattern: the gait's parameters at stride 1.0
+    """
+
+    command_names = ("cadence", "stride")
+
+    def __init__(self, env: gym.Env | VecEnv, cycle_steps: int | None = None, pattern: GaitPattern | None = None):
+        self.joints = JointSpace.of(env)
+        if cycle_steps is None:
+            cycle_steps = round(1.0 / self.joints.dt)
+        if isinstance(cycle_steps, bool) or not isinstance(cycle_steps, (int, np.integer)) or cycle_steps < 2:
+            raise ValueError(f"cycle_steps must be an integer >= 2 control steps, got {cycle_steps!r}")
+        self.cycle_steps = int(cycle_steps)
+        self.pattern = pattern if pattern is not None else GaitPattern()
+        self._bound: dict[float, BoundGait] = {}
+        self.cadence = 1.0
+        self.stride = 1.0
+
+    def set_command(self, command: Mapping[str, float]) -> None:
+        """:param command: any of ``cadence``, ``stride`` (> 0); the others keep their values"""
+        values = _check_command(command, self.command_names)
+        self.cadence = values.get("cadence", self.cadence)
+        self.stride = values.get("stride", self.stride)
+
+    def _gait(self) -> BoundGait:
+        gait = self._bound.get(self.stride)
+        if gait is None:
+            pattern = dataclasses.replace(self.pattern, hip_amplitude=self.pattern.hip_amplitude * self.stride)
+            gait = pattern.bind(self.joints.joint_names, self.joints.joint_lower, self.joints.joint_upper)
+            self._bound[self.stride] = gait
+        return gait
+
+    def predict(
+        self,
+        observation: np.ndarray,
+        state: np.ndarray | None = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = True,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Normalised position actions for one observation or a batch, and the next phases.
+
+        :param observation: the env's observation(s)
+        :param state: the phases the previous call returned (None: all 0)
+        :param episode_start: per env, True where an episode begins (its phase restarts at 0)
+        :param deterministic: unused (the gait is deterministic)
+        """
+        obs = np.asarray(observation)
+        n = 1 if obs.ndim == 1 else obs.shape[0]
+        phase = np.zeros(n) if state is None else np.array(state, dtype=np.float64).reshape(n)
+        if episode_start is not None:
+            phase[np.asarray(episode_start, dtype=bool).reshape(n)] = 0.0
+        gait = self._gait()
+        targets = gait.targets(float(phase[0]))[None] if n == 1 else gait.targets(phase)
+        actions = self.joints.to_action(targets)
+        next_phase = (phase + self.cadence / self.cycle_steps) % 1.0
+        return (actions[0] if obs.ndim == 1 else actions), next_phase
+
+
+class CommandedBalancedGait:
+    """``baselines.BalancedGait`` with its target speed set per decision (command ``target_speed``, m/s).
+
+    A wrapper from outside: it sets the controller's public ``target_speed`` between control steps
+    and passes ``predict`` through.
+
+    :param controller: a ``BalancedGait``
+    """
+
+    command_names = ("target_speed",)
+
+    def __init__(self, controller: Any) -> None:
+        if not hasattr(controller, "target_speed") or not callable(getattr(controller, "predict", None)):
+            raise ValueError(f"controller must have predict() and a target_speed, got {controller!r}")
+        self.controller = controller
+
+    def set_command(self, command: Mapping[str, float]) -> None:
+        """:param command: ``{"target_speed": v}``, v > 0 in m/s"""
+        values = _check_command(command, self.command_names)
+        if "target_speed" in values:
+            setter = getattr(self.controller, "set_command", None)
+            if callable(setter):
+                setter(values)
+            else:
+                self.controller.target_speed = values["target_speed"]
+
+    def predict(
+        self, observation: np.ndarray, state: Any = None, episode_start: Any = None, deterministic: bool = True
+    ) -> tuple[np.ndarray, Any]:
+        """``BalancedGait.predict`` unchanged (its command is set by :meth:`set_command`)."""
+        return self.controller.predict(observation, state, episode_start, deterministic)
+
+
+#: Commands of :func:`wrap_gait_commands` when none are given.
+DEFAULT_COMMANDS = {
+    "hand-coded": [
+        {"cadence": 1.0, "stride": 1.0},
+        {"cadence": 0.8, "stride": 1.0},
+        {"cadence": 1.25, "stride": 1.0},
+        {"cadence": 1.0, "stride": 0.7},
+        {"cadence": 1.0, "stride": 1.3},
+    ],
+    "balanced": [{"target_speed": v} for v in (0.9, 0.6, 1.2, 1.5)],
+}
+
+
+def wrap_gait_commands(
+    env: gym.Env,
+    controller: str = "balanced",
+    commands: Sequence[Mapping[str, float]] | None = None,
+    decision_interval: int = 10,
+    initial_command: int = 0,
+    append_command: bool = True,
+    controller_kwargs: Mapping[str, Any] | None = None,
+) -> ControllerCommandActions:
+    """``ControllerCommandActions`` over a controller built here, for an rl-zoo3 ``env_wrapper`` entry.
+
+    :param env: a HumanoidWalk env
+    :param controller: ``"balanced"`` (``BalancedGait``, target speed per decision) or ``"hand-coded"``
+        (:class:`CommandedGait`, cadence and stride per decision)
+    :param commands: the action set; default :data:`DEFAULT_COMMANDS` of the controller
+    :param decision_interval: control steps per decision
+    :param initial_command: the command after a reset
+    :param append_command: append the current command to the observation
+    :param controller_kwargs: passed to the controller's constructor
+    """
+    kwargs = dict(controller_kwargs or {})
+    if controller == "hand-coded":
+        steered: Any = CommandedGait(env, **kwargs)
+    elif controller == "balanced":
+        from baselines.balanced_gait import BalancedGait  # issue 11's controller
+
+        steered = CommandedBalancedGait(BalancedGait(env, **kwargs))
+    else:
+        raise ValueError(f"controller must be 'balanced' or 'hand-coded', got {controller!r}")
+    return ControllerCommandActions(
+        env,
+        steered,
+        DEFAULT_COMMANDS[controller] if commands is None else commands,
+        decision_interval=decision_interval,
+        initial_command=initial_command,
+        append_command=append_command,
+    )
