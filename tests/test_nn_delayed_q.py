@@ -7,14 +7,13 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
-import yaml
 from stable_baselines3.common.callbacks import BaseCallback
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 import humanoid_walk_env  # noqa: F401  (registers the ids)
-import tree_agents
 from humanoid_walk_env.wrappers import SAGITTAL_LEG_JOINTS, ScaledControllerActions
 from tree_agents.nn_delayed_q import NNDelayedQ, wrap_for_nn_delayed_q
+from tree_agents.tuned import tuned_entry, tuned_setup
 
 
 class CountSteps(BaseCallback):
@@ -229,15 +228,15 @@ def test_a_wrapped_env_must_agree_with_the_arguments():
 
 @pytest.mark.parametrize("env_id", ["HumanoidWalk-v0", "HumanoidWalkSlippery-v0"])
 def test_hyperparameter_file_builds_the_model(env_id):
-    path = Path(tree_agents.__file__).parent / "hyperparams" / "nn_delayed_q.yml"
-    entry = dict(yaml.safe_load(path.read_text())[env_id])
-    assert entry.pop("n_timesteps") >= 1000
-    policy = entry.pop("policy")
-    ((wrapper_path, wrapper_kwargs),) = entry.pop("env_wrapper")[0].items()
+    entry = tuned_entry("nn-delayed-q", env_id)
+    assert entry["n_timesteps"] >= 1000
+    ((wrapper_path, _),) = entry["env_wrapper"][0].items()
     assert wrapper_path == "tree_agents.nn_delayed_q.make_env.wrap_for_nn_delayed_q"
-    env = wrap_for_nn_delayed_q(gym.make(env_id, **entry.pop("env_kwargs")), **wrapper_kwargs)
-    model = NNDelayedQ(policy, env, **entry)
+    model_kwargs, env = tuned_setup("nn-delayed-q", env_id, seed=0)  # the entry's env: aid on, wrapped
+    assert env.get_attr("balance_assist") == [True]
+    model = NNDelayedQ(env=env, **model_kwargs)
     assert model.delay == entry["delay"] and model.phase_encoding == entry["phase_encoding"]
+    env.close()
 
 
 def test_target_nets_cannot_drift_over_a_cycle():

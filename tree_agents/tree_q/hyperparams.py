@@ -2,6 +2,8 @@
 
 The file is in rl-baselines3-zoo's format; the zoo-only keys (budget, policy, wrappers, env
 arguments) are left out here so the result can be passed straight to ``PartitionTreeQ(...)``.
+The entry's env (the balance aid on, PostureActions) is then yours to build: ``tree_agents.tuned.tuned_setup``
+gives the arguments and that env together.
 """
 
 from __future__ import annotations
