@@ -3,6 +3,7 @@ feedback; SB3's ``predict`` interface, and the per-phase command the neural-net 
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import gymnasium as gym
@@ -51,7 +52,10 @@ class HandCodedGait:
 
     ``predict`` takes one observation or a batch (a VecEnv's); ``state`` is the cycle counter of every
     env (control steps since its episode began), reset to 0 where ``episode_start`` is True, so
-    ``evaluate_policy`` and ``run_policy`` run it per env. ``targets_at`` gives the joint command at any
+    ``evaluate_policy`` and ``run_policy`` run it per env. A plain loop that never passes ``state``
+    back (``action, _ = gait.predict(obs)``) walks too: the gait then advances a counter of its own,
+    one control step per call (it warns once; call ``reset()`` where the episode restarts).
+    ``targets_at`` gives the joint command at any
     phase and ``propose`` its change per control step: the teacher of the neural-net agent and a
     controller for ``ScaledControllerActions``.
 
@@ -92,6 +96,13 @@ class HandCodedGait:
             self._obs_index = {n: obs_names.index(n) for n in _FEEDBACK_OBS}
             self._hip_y = {side: names.index(f"{side}_hip_y") for side, _, _ in _SIDES}
             self._hip_x = {side: names.index(f"{side}_hip_x") for side, _, _ in _SIDES if f"{side}_hip_x" in names}
+        # The cycle counter of calls that pass no state (a plain loop); None: start at 0.
+        self._own_counter: np.ndarray | None = None
+        self._warned_stateless = False
+
+    def reset(self) -> None:
+        """Restart the counter that ``predict`` keeps for calls without ``state`` (a new episode)."""
+        self._own_counter = None
 
     # ---------------------------------------------------------------- the teacher's command
     def targets_at(self, phase: float | np.ndarray) -> np.ndarray:
@@ -122,7 +133,8 @@ class HandCodedGait:
         """The next action for one observation ``(obs_dim,)`` or a batch ``(n_envs, obs_dim)``.
 
         :param observation: the env's observation(s)
-        :param state: the cycle counters the previous call returned (None: all 0)
+        :param state: the cycle counters the previous call returned; None: the gait's own counter,
+            advanced by every call without state (0 at the first, and after ``reset()``)
         :param episode_start: per env, True where an episode begins (its counter restarts)
         :param deterministic: unused (the gait is deterministic)
         :return: normalised actions (same batch shape as ``observation``) and the next counters
@@ -135,7 +147,22 @@ class HandCodedGait:
                 f"observation must have shape ({self._n_obs},) or (n_envs, {self._n_obs}), got {obs.shape}"
             )
         n = batch.shape[0]
-        counter = np.zeros(n, dtype=np.int64) if state is None else np.array(state, dtype=np.int64).reshape(n)
+        own = state is None
+        if own:
+            # SB3's stateful convention hands the counter back in ``state``; a plain loop does not,
+            # and a counter stuck at 0 would hold the first key frame and stand still.
+            if episode_start is None and not self._warned_stateless:
+                warnings.warn(
+                    "HandCodedGait.predict() got no state: it advances its own cycle counter, one control "
+                    "step per call; call gait.reset() when the episode restarts, or pass the returned state "
+                    "back with episode_start (as SB3's evaluate_policy does) to run several envs exactly",
+                    stacklevel=2,
+                )
+                self._warned_stateless = True
+            fresh = self._own_counter is None or self._own_counter.shape != (n,)
+            counter = np.zeros(n, dtype=np.int64) if fresh else self._own_counter.copy()
+        else:
+            counter = np.array(state, dtype=np.int64).reshape(n)
         if episode_start is not None:
             counter[np.asarray(episode_start, dtype=bool).reshape(n)] = 0
         phase = (counter % self.cycle_steps) / self.cycle_steps
@@ -144,6 +171,8 @@ class HandCodedGait:
         if self.balance_feedback:
             targets = targets + self.feedback(batch, phase)
         actions = self.joints.to_action(targets)
+        if own:
+            self._own_counter = counter + 1
         return (actions[0] if single else actions), counter + 1
 
     # ---------------------------------------------------------------- balance feedback
