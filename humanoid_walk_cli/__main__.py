@@ -75,6 +75,14 @@ def build_parser() -> argparse.ArgumentParser:
     enjoy.add_argument("--video", default=None, metavar="OUT.mp4", help="record the first episode (headless)")
     enjoy.add_argument("--stochastic", action="store_true", help="sample actions instead of the greedy ones")
     enjoy.add_argument("--seed", type=int, default=0)
+    enjoy.add_argument(
+        "--env-kwargs",
+        nargs="+",
+        metavar="KEY:VALUE",
+        default=None,
+        help="env keyword arguments over the ones the run was trained with, as in train, "
+        "e.g. balance_assist:false friction:0.1",
+    )
 
     comp = sub.add_parser("compare", help="every agent on both grounds over seeds: figure, results.md/.csv")
     comp.add_argument(
@@ -180,6 +188,7 @@ def _enjoy(args: argparse.Namespace) -> int:
         args.video,
         deterministic=not args.stochastic,
         seed=args.seed,
+        env_kwargs=parse_key_values(args.env_kwargs, "--env-kwargs"),
     )
     for k, r in enumerate(results):
         end = "fell" if r.fell else "time limit"

@@ -6,6 +6,7 @@ from __future__ import annotations
 import pathlib
 import shutil
 import tempfile
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -14,7 +15,7 @@ import numpy as np
 import yaml
 
 from humanoid_walk_cli.algos import AlgoSpec, get_algo
-from humanoid_walk_cli.envs import check_env_id, make_env
+from humanoid_walk_cli.envs import check_env_id, make_env, normalise_env_kwargs
 from humanoid_walk_cli.hyperparams import RunSettings
 from humanoid_walk_cli.parsing import UsageError
 
@@ -103,6 +104,7 @@ def watch(
     video: str | None = None,
     deterministic: bool = True,
     seed: int | None = 0,
+    env_kwargs: Mapping[str, Any] | None = None,
 ) -> list[EpisodeResult]:
     """Run the saved agent for ``episodes`` episodes.
 
@@ -114,6 +116,8 @@ def watch(
     :param video: record the first episode to this mp4 path, or None
     :param deterministic: greedy actions (SB3's ``deterministic``)
     :param seed: seed of the first reset
+    :param env_kwargs: env arguments that win over the ones the run was trained with (``--env-kwargs``,
+        train's syntax: e.g. another aid level or ground friction)
     :return: one result per episode
     """
     spec = get_algo(algo)
@@ -122,6 +126,7 @@ def watch(
         raise UsageError(f"--episodes: must be >= 1, got {episodes}")
     if video is not None and not video.endswith(".mp4"):
         raise UsageError(f"--video: must be a path ending in .mp4, got {video!r}")
+    overrides = normalise_env_kwargs(env_kwargs or {})
     run_dir = find_run(log_folder, algo, env_id, exp_id)
     config = read_config(run_dir, env_id)
     # A folder that does not exist yet: RecordVideo warns about overwriting an existing one.
@@ -133,13 +138,16 @@ def watch(
         assert video_dir is not None
         return RecordVideo(env, video_dir, episode_trigger=lambda k: k == 0, name_prefix="episode")
 
-    env = make_env(
-        env_id,
-        config.get("env_kwargs", {}),
-        config.get("env_wrapper"),
-        render_mode="rgb_array" if video else None,
-        inner_wrapper=recorder if video else None,
-    )
+    try:
+        env = make_env(
+            env_id,
+            {**(config.get("env_kwargs") or {}), **overrides},
+            config.get("env_wrapper"),
+            render_mode="rgb_array" if video else None,
+            inner_wrapper=recorder if video else None,
+        )
+    except ValueError as error:  # the env rejects a value: a usage error, not a traceback
+        raise UsageError(f"--env-kwargs: {error}") from error
     try:
         agent = load_agent(spec, run_dir, env_id, config, env)
         results = [_episode(agent, env, deterministic, None if seed is None else seed + k) for k in range(episodes)]

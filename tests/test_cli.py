@@ -207,3 +207,22 @@ def test_subpackages_keep_their_public_names():
     assert CompareConfig.__module__ == "humanoid_walk_cli.compare.run"
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         compare_pkg.nope  # noqa: B018
+
+
+def test_enjoy_env_kwargs_override_the_trained_env(tmp_path: pathlib.Path) -> None:
+    """``enjoy --env-kwargs`` (train's syntax) watches a run at another aid level or friction."""
+    trained = run_cli("train", "--algo", "hand-coded", "-n", "60", "-f", "logs", "--eval-steps", "0", cwd=tmp_path)
+    assert trained.returncode == 0, trained.stderr[-3000:]
+
+    def first_episode(*extra: str) -> str:
+        done = run_cli("enjoy", "--algo", "hand-coded", "-f", "logs", *extra, cwd=tmp_path)
+        assert done.returncode == 0, done.stderr[-3000:]
+        return next(line for line in done.stdout.splitlines() if line.startswith("episode 0"))
+
+    assert "1000 steps (time limit)" in first_episode()  # trained with the aid: the gait walks the episode
+    unaided = first_episode("--env-kwargs", "balance_assist:false")
+    assert "(fell)" in unaided  # without the aid it falls within about a second
+    bad = run_cli("enjoy", "--algo", "hand-coded", "-f", "logs", "--env-kwargs", "frction:0.1", cwd=tmp_path)
+    assert bad.returncode == 2 and "--env-kwargs: unknown key 'frction'" in bad.stderr
+    bad = run_cli("enjoy", "--algo", "hand-coded", "-f", "logs", "--env-kwargs", "friction:-1", cwd=tmp_path)
+    assert bad.returncode == 2 and "error: --env-kwargs:" in bad.stderr and "Traceback" not in bad.stderr
