@@ -69,6 +69,13 @@ class CommandedGait:
         self.cadence = values.get("cadence", self.cadence)
         self.stride = values.get("stride", self.stride)
 
+    def phase(self, state: np.ndarray) -> float:
+        """The cycle phase of the next step, from the state ``predict`` returned (one env).
+
+        :param state: the phases ``predict`` returned
+        """
+        return float(np.asarray(state).reshape(-1)[0])
+
     def _gait(self) -> BoundGait:
         gait = self._bound.get(self.stride)
         if gait is None:
@@ -156,6 +163,8 @@ def wrap_gait_commands(
     decision_interval: int = 10,
     initial_command: int = 0,
     append_command: bool = True,
+    append_phase: bool = False,
+    record_controller: bool = False,
     controller_kwargs: Mapping[str, Any] | None = None,
 ) -> ControllerCommandActions:
     """``ControllerCommandActions`` over a controller built here, for an rl-zoo3 ``env_wrapper`` entry.
@@ -167,6 +176,8 @@ def wrap_gait_commands(
     :param decision_interval: control steps per decision
     :param initial_command: the command after a reset
     :param append_command: append the current command to the observation
+    :param append_phase: append the controller's cycle phase (``cycle_phase``) to the observation
+    :param record_controller: put the controller's observations and actions in ``info`` (imitation)
     :param controller_kwargs: passed to the controller's constructor
     """
     kwargs = dict(controller_kwargs or {})
@@ -185,4 +196,6 @@ def wrap_gait_commands(
         decision_interval=decision_interval,
         initial_command=initial_command,
         append_command=append_command,
+        append_phase=append_phase,
+        record_controller=record_controller,
     )

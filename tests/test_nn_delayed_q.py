@@ -271,3 +271,47 @@ def test_a_budget_below_one_chunk_still_trains_and_scales_the_nets():
     assert [t for t, _, _ in model.imitation_history] == [200]
     assert np.all(model.policy.nets.max_steps < 0.5)  # set from the gait's steps, not left at 1 rad
     assert model.num_timesteps == 400
+
+
+def test_a_feedback_teacher_behind_commands_runs_both_phases_and_saves(tmp_path):
+    """NNDelayedQ over ControllerCommandActions: the nets imitate the teacher's actions, phase 2 picks
+    its command. The teacher here is the commanded hand-coded gait (v0, with the aid); BalancedGait on
+    v1 takes the same path (``wrap_commands_for_nn_delayed_q(controller="balanced")``)."""
+    from tree_agents.nn_delayed_q.make_env import wrap_commands_for_nn_delayed_q
+
+    env = wrap_commands_for_nn_delayed_q("HumanoidWalk-v0", controller="hand-coded", balance_assist=True)
+    model = NNDelayedQ(
+        "NNDelayedQPolicy",
+        env,
+        seed=0,
+        net_inputs="balance",
+        imitation_chunk_size=1000,
+        imitation_gradient_steps=300,
+        delay=2,
+        walking_metrics=False,
+    )
+    n_commands = len(model.commands)
+    assert model.action_space == gym.spaces.Discrete(n_commands)
+    assert model.q_table.shape == (model.encoder.n_states, 1, n_commands)
+    # sin/cos? no: linear phase (1) + contacts (2) + 6 joint angles + 8 balance entries + 2 command values
+    assert model.reader.n_inputs == 1 + 2 + 6 + 8 + 2
+    model.learn(400, imitation_fraction=0.5)
+    assert model.imitation_done and len(model.imitation_history) >= 2
+    # Trained on the first chunk, the nets score the second far better than before training.
+    first, last = model.imitation_history[0][2], model.imitation_history[-1][2]
+    assert np.all(last < 0.5 * first)
+    assert np.count_nonzero(model.q_table) > 0
+    # The nets drive the walk now: with the aid they walk on.
+    controller = model.get_env().get_attr("controller")[0]
+    assert type(controller).__name__ == "NetCommandController"
+    venv = model.get_env()
+    obs = venv.reset()
+    for _ in range(60):
+        obs, _, dones, infos = venv.step(model.predict(obs, deterministic=True)[0])
+        assert not dones[0]
+    assert infos[0]["x_position"] > 5.0
+    model.save(tmp_path / "cmd.zip")
+    loaded = NNDelayedQ.load(tmp_path / "cmd.zip", env=venv)
+    np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
+    with pytest.raises(ValueError, match="scales"):
+        NNDelayedQ("NNDelayedQPolicy", wrap_commands_for_nn_delayed_q("HumanoidWalk-v0", "hand-coded"), scales=(1.0,))

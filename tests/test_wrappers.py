@@ -305,3 +305,17 @@ def test_controller_commands_refuse_a_controller_without_the_protocol(base_env):
 
     with pytest.raises(ValueError, match="controller"):
         ControllerCommandActions(base_env, object(), [{"target_speed": 1.0}])
+
+
+def test_controller_commands_append_the_phase_and_record_the_controller():
+    env = commanded_env(decision_interval=5, append_phase=True, record_controller=True)
+    assert env.observation_names[-1] == "cycle_phase"
+    obs, _ = env.reset(seed=0)
+    assert obs[-1] == 0.0
+    obs, _, _, _, info = env.step(0)
+    # 5 control steps of a 60-step cycle at cadence 1.0
+    assert obs[-1] == pytest.approx(5 / 60)
+    assert info["controller_observations"].shape == (5, env.observation_space.shape[0])
+    assert info["controller_actions"].shape == (5, 17)
+    np.testing.assert_allclose(info["controller_observations"][:, -1], np.arange(5) / 60, atol=1e-6)
+    env.close()

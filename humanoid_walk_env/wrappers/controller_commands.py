@@ -17,6 +17,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from humanoid_walk_env.wrappers.scaled_controller_actions import PHASE_NAME
 from humanoid_walk_env.wrappers.target_stepper import check_positive_int
 
 #: Name prefix of the appended command entries of the observation.
@@ -40,6 +41,15 @@ class CommandedController(Protocol):
     def set_command(self, command: Mapping[str, float]) -> None:
         """Take ``command`` (name -> value) from the next control step on, without a restart."""
         ...
+
+
+def controller_phase(controller: Any, state: Any) -> float:
+    """The controller's cycle phase in [0, 1) for its ``state`` (0.0 before its first step).
+
+    :param controller: a controller with ``phase(state) -> float``
+    :param state: the state its last ``predict`` returned, or None
+    """
+    return 0.0 if state is None else float(controller.phase(state)) % 1.0
 
 
 def check_commands(commands: Sequence[Mapping[str, float]], allowed: Sequence[str] | None) -> list[dict[str, float]]:
@@ -80,7 +90,14 @@ class ControllerCommandActions(gym.Wrapper, gym.utils.RecordConstructorArgs):
     ``mechanical_power`` and ``x_velocity`` are its means (as in ``TargetStepper``), and
     ``info["command"]`` is the action taken. With ``append_command`` the observation ends with the
     current command's values, named ``command_<name>`` in ``observation_names`` (a tree can split on
-    them; before the first action they hold ``commands[initial_command]``).
+    them; before the first action they hold ``commands[initial_command]``). With ``append_phase`` it
+    then ends with the controller's cycle phase, ``cycle_phase`` (the controller must have
+    ``phase(state)``): the paper's discrete state bins it.
+
+    With ``record_controller`` every step's info also holds what the controller did at each of its
+    control steps: ``controller_observations`` (the wrapped observation it acted on, shape
+    (control_steps, obs_dim)) and ``controller_actions`` (its env action, (control_steps, act_dim)),
+    the examples an imitation learner trains on.
 
     :param env: a HumanoidWalkEnv (possibly wrapped), in the control mode the controller acts in
     :param controller: see :class:`CommandedController`; its ``command_names``, if it has them, are
@@ -91,6 +108,8 @@ class ControllerCommandActions(gym.Wrapper, gym.utils.RecordConstructorArgs):
     :param initial_command: index of the command the controller walks with after a reset, until the
         first action
     :param append_command: append the current command's values to the observation
+    :param append_phase: append the controller's cycle phase (``cycle_phase``) to the observation
+    :param record_controller: put the controller's observations and actions of the repeat in ``info``
     """
 
     def __init__(
@@ -101,11 +120,14 @@ class ControllerCommandActions(gym.Wrapper, gym.utils.RecordConstructorArgs):
         decision_interval: int = 10,
         initial_command: int = 0,
         append_command: bool = True,
+        append_phase: bool = False,
+        record_controller: bool = False,
     ) -> None:
         # Recorded so that gymnasium can re-create the wrapped env from its spec (check_env does).
         gym.utils.RecordConstructorArgs.__init__(
             self, controller=controller, commands=commands, decision_interval=decision_interval,
-            initial_command=initial_command, append_command=append_command,
+            initial_command=initial_command, append_command=append_command, append_phase=append_phase,
+            record_controller=record_controller,
         )  # fmt: skip
         super().__init__(env)
         for method in ("predict", "set_command"):
@@ -124,30 +146,44 @@ class ControllerCommandActions(gym.Wrapper, gym.utils.RecordConstructorArgs):
             raise ValueError(f"initial_command must be an index in [0, {len(self.commands)}), got {initial_command!r}")
         self.initial_command = int(initial_command)
         self.append_command = bool(append_command)
+        self.append_phase = bool(append_phase)
+        if self.append_phase and not callable(getattr(controller, "phase", None)):
+            raise ValueError(f"append_phase needs a controller with phase(state), got {controller!r}")
+        self.record_controller = bool(record_controller)
         self.action_space = spaces.Discrete(len(self.commands))
         self._command_values = np.array([[c[n] for n in self.command_names] for c in self.commands], dtype=np.float32)
 
         names = tuple(env.get_wrapper_attr("observation_names"))
-        inner = env.observation_space
+        low, high = [env.observation_space.low], [env.observation_space.high]
         if self.append_command:
-            self.observation_names = (*names, *(COMMAND_PREFIX + n for n in self.command_names))
-            low, high = self._command_values.min(axis=0), self._command_values.max(axis=0)
-            self.observation_space = spaces.Box(
-                np.concatenate([inner.low, low]).astype(np.float32),
-                np.concatenate([inner.high, high]).astype(np.float32),
-                dtype=np.float32,
-            )
-        else:
-            self.observation_names = names
+            names = (*names, *(COMMAND_PREFIX + n for n in self.command_names))
+            low.append(self._command_values.min(axis=0))
+            high.append(self._command_values.max(axis=0))
+        if self.append_phase:
+            names = (*names, PHASE_NAME)
+            low.append(np.zeros(1))
+            high.append(np.ones(1))
+        self.observation_names = names
+        self.observation_space = spaces.Box(
+            np.concatenate(low).astype(np.float32), np.concatenate(high).astype(np.float32), dtype=np.float32
+        )
         self.command = self.initial_command
         self._controller_state: Any = None
         self._episode_start = np.ones(1, dtype=bool)
         self._last_obs: np.ndarray | None = None
 
+    @property
+    def phase(self) -> float:
+        """The controller's cycle phase at the next control step (needs its ``phase(state)``)."""
+        return controller_phase(self.controller, self._controller_state)
+
     def _observation(self, obs: np.ndarray) -> np.ndarray:
-        if not self.append_command:
-            return obs
-        return np.concatenate([obs, self._command_values[self.command]]).astype(np.float32)
+        parts = [obs]
+        if self.append_command:
+            parts.append(self._command_values[self.command])
+        if self.append_phase:
+            parts.append(np.array([self.phase], dtype=np.float32))
+        return np.concatenate(parts).astype(np.float32) if len(parts) > 1 else obs
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         obs, info = self.env.reset(seed=seed, options=options)
@@ -170,11 +206,17 @@ class ControllerCommandActions(gym.Wrapper, gym.utils.RecordConstructorArgs):
         obs = self._last_obs
         terminated = truncated = False
         info: dict[str, Any] = {}
+        seen: list[np.ndarray] = []
+        done: list[np.ndarray] = []
         while n < self.decision_interval:
+            if self.record_controller:
+                seen.append(self._observation(obs))
             env_action, self._controller_state = self.controller.predict(
                 obs, state=self._controller_state, episode_start=self._episode_start, deterministic=True
             )
             self._episode_start = np.zeros(1, dtype=bool)
+            if self.record_controller:
+                done.append(np.asarray(env_action, dtype=np.float32))
             obs, reward, terminated, truncated, info = self.env.step(env_action)
             total_reward += float(reward)
             power += float(info.get("mechanical_power", 0.0))
@@ -190,4 +232,7 @@ class ControllerCommandActions(gym.Wrapper, gym.utils.RecordConstructorArgs):
             "x_velocity": x_velocity / n,
             "command": self.command,
         }
+        if self.record_controller:
+            info["controller_observations"] = np.stack(seen)
+            info["controller_actions"] = np.stack(done)
         return self._observation(obs), total_reward, terminated, truncated, info

@@ -99,6 +99,18 @@ class ImitationPhase:
             self._y.append(teacher_labels(self.teacher, obs, self.joint_index, self.net_output))
         return self.n_pending >= self.chunk_size
 
+    def add_labelled(self, features: np.ndarray, labels: np.ndarray) -> bool:
+        """Record examples whose labels were recorded as they happened (a feedback teacher's actions).
+
+        :param features: the nets' inputs, shape (batch, n_inputs)
+        :param labels: the teacher's outputs for the driven joints, shape (batch, n_joints)
+        :return: whether a chunk is full and :meth:`finish_chunk` should run
+        """
+        if len(features):
+            self._x.append(np.asarray(features, dtype=np.float32))
+            self._y.append(np.asarray(labels, dtype=np.float64))
+        return self.n_pending >= self.chunk_size
+
     def finish_chunk(self) -> tuple[np.ndarray, np.ndarray]:
         """
         Score the nets on the waiting chunk, then keep it and train.

@@ -37,6 +37,7 @@ def run_imitation(model: NNDelayedQ, budget_end: int, total_timesteps: int, call
         max_examples=model.imitation_max_examples,
         seed=model.seed,
     )
+    commanded = model.commands is not None
     model._imitation = ImitationPhase(
         trainer,
         model.teacher,
@@ -45,25 +46,45 @@ def run_imitation(model: NNDelayedQ, budget_end: int, total_timesteps: int, call
         chunk_size=model.imitation_chunk_size,
         gradient_steps=model.imitation_gradient_steps,
         threshold=model.imitation_threshold,
-        net_output=model.net_output,
+        # A feedback teacher's actions have a range of their own: fit the nets' output to it.
+        net_output="target" if commanded else model.net_output,
     )
     n_envs = model.env.num_envs
     unit = np.full((n_envs, *model.action_space.shape), model.unit_action, dtype=np.int64)
     if model.coordinated:
         unit = unit.reshape(n_envs)
     valid = np.ones(n_envs, dtype=bool)
-    while model.num_timesteps < budget_end:
-        chunk_full = model._imitation.add(model._last_obs, valid)
-        new_obs, _, _, _, keep_going = model._step_env(unit, callback, {})
-        model._last_obs = new_obs
-        model._update_current_progress_remaining(model.num_timesteps, total_timesteps)
-        if not keep_going:
-            return False
-        if chunk_full:
-            _finish_chunk(model, trainer)
-            if model._imitation.converged:
-                model.imitation_converged = True
-                return True
+    if commanded:
+        # The wrapper reports the teacher's every control step (observation, action) in info.
+        model.env.env_method("set_wrapper_attr", "record_controller", True)
+    try:
+        while model.num_timesteps < budget_end:
+            if commanded:
+                # Some decisions take another command, so that the nets see how the command moves the teacher.
+                actions = unit.copy()
+                other = model._rng.random(n_envs) < model.imitation_command_eps
+                actions[other] = model._rng.integers(0, model.action_space.n, int(other.sum()))
+                new_obs, _, _, infos, keep_going = model._step_env(actions, callback, {})
+                chunk_full = False
+                for info in infos:
+                    seen = info["controller_observations"]
+                    labels = info["controller_actions"][:, model.joint_index]
+                    chunk_full = model._imitation.add_labelled(model.reader.features(seen), labels)
+            else:
+                chunk_full = model._imitation.add(model._last_obs, valid)
+                new_obs, _, _, _, keep_going = model._step_env(unit, callback, {})
+            model._last_obs = new_obs
+            model._update_current_progress_remaining(model.num_timesteps, total_timesteps)
+            if not keep_going:
+                return False
+            if chunk_full:
+                _finish_chunk(model, trainer)
+                if model._imitation.converged:
+                    model.imitation_converged = True
+                    return True
+    finally:
+        if commanded:
+            model.env.env_method("set_wrapper_attr", "record_controller", False)
     # The budget ran out mid-chunk: train on what is left rather than waste it (with a budget
     # below one chunk this is the only training, and it sets the nets' output range).
     if model._imitation.n_pending > 0:

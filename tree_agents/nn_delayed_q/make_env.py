@@ -4,7 +4,7 @@ wrapped env brings: its action set, cycle and teacher."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -12,7 +12,8 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
-from humanoid_walk_env.wrappers import SAGITTAL_LEG_JOINTS, ScaledControllerActions
+from humanoid_walk_env.wrappers import SAGITTAL_LEG_JOINTS, ControllerCommandActions, ScaledControllerActions
+from tree_agents.nn_delayed_q.command_controller import NetCommandController
 from tree_agents.nn_delayed_q.controller import NetController
 
 PAPER_SCALES = (0.8, 1.0, 1.2)
@@ -58,13 +59,90 @@ def wrap_for_nn_delayed_q(
     )
 
 
+def wrap_commands_for_nn_delayed_q(
+    env: gym.Env | str,
+    controller: str = "balanced",
+    commands: Sequence[Mapping[str, float]] | None = None,
+    decision_interval: int = 10,
+    initial_command: int = 0,
+    controller_kwargs: Mapping[str, Any] | None = None,
+    **make_kwargs: Any,
+) -> ControllerCommandActions:
+    """NNDelayedQ's env with a feedback teacher: ``ControllerCommandActions`` over the teacher (see
+    ``baselines.gait_commands.wrap_gait_commands``), its command and cycle phase in the observation.
+    The nets imitate the teacher's actions; phase 2 picks its command per decision.
+
+    :param env: a HumanoidWalk env or its registered id
+    :param controller: ``"balanced"`` (BalancedGait, target speed) or ``"hand-coded"`` (cadence, stride)
+    :param commands: the command set; default the controller's
+    :param decision_interval: control steps per Q decision
+    :param initial_command: the command after a reset, the teacher's own in phase 1
+    :param controller_kwargs: passed to the controller's constructor
+    :param make_kwargs: passed to ``gymnasium.make`` when ``env`` is an id
+    """
+    if isinstance(env, str):
+        import humanoid_walk_env  # noqa: F401  (registers the ids)
+
+        env = gym.make(env, **make_kwargs)
+    from baselines.gait_commands import wrap_gait_commands  # a lazy import: baselines sits above the env package
+
+    return wrap_gait_commands(
+        env,
+        controller=controller,
+        commands=commands,
+        decision_interval=decision_interval,
+        initial_command=initial_command,
+        append_command=True,
+        append_phase=True,
+        controller_kwargs=controller_kwargs,
+    )
+
+
+def is_commanded_vec_env(env: VecEnv) -> bool:
+    """Whether the VecEnv's envs are ControllerCommandActions envs.
+
+    :param env: the VecEnv
+    """
+    return bool(env.has_attr("commands")) and not bool(env.has_attr("scales"))
+
+
+def read_command_env(env: VecEnv, joints: Sequence[str] | None = None) -> ScaledEnvSpec:
+    """The command set, the cycle and the teacher of the VecEnv's ControllerCommandActions.
+
+    :param env: the VecEnv
+    :param joints: the joints the nets drive; default the six sagittal hip, knee and ankle joints
+    """
+    if not env.get_attr("append_phase")[0]:
+        raise ValueError("env's ControllerCommandActions must have append_phase=True (the nets and Q-state read it)")
+    controller = env.get_attr("controller")[0]
+    teacher = controller.teacher if isinstance(controller, NetCommandController) else controller
+    joint_names = tuple(env.get_attr("joint_names")[0])
+    chosen = SAGITTAL_LEG_JOINTS if joints is None else tuple(joints)
+    unknown = [j for j in chosen if j not in joint_names]
+    if unknown or len(chosen) == 0:
+        raise ValueError(f"joints has unknown joint names {unknown}; allowed: {list(joint_names)}")
+    dt = float(env.get_attr("dt")[0])
+    return ScaledEnvSpec(
+        teacher=teacher,
+        scales=np.array([1.0]),
+        joint_names=chosen,
+        joint_index=np.array([joint_names.index(j) for j in chosen], dtype=np.int64),
+        coordinated=True,
+        cycle_steps=int(getattr(teacher, "cycle_steps", None) or round(1.0 / dt)),
+        observation_names=tuple(env.get_attr("observation_names")[0]),
+        commands=tuple(dict(c) for c in env.get_attr("commands")[0]),
+        initial_command=int(env.get_attr("initial_command")[0]),
+        append_command=bool(env.get_attr("append_command")[0]),
+    )
+
+
 def is_scaled(env: gym.Env) -> bool:
-    """Whether a ScaledControllerActions is somewhere in the wrapper stack.
+    """Whether a ScaledControllerActions or a ControllerCommandActions is somewhere in the wrapper stack.
 
     :param env: the env to inspect
     """
     while isinstance(env, gym.Wrapper):
-        if isinstance(env, ScaledControllerActions):
+        if isinstance(env, (ScaledControllerActions, ControllerCommandActions)):
             return True
         env = env.env
     return False
@@ -81,6 +159,9 @@ class ScaledEnvSpec:
     :param coordinated: one action over all joints' scales
     :param cycle_steps: control steps per gait cycle
     :param observation_names: the wrapped observation's names (the phase last)
+    :param commands: the command set of a ControllerCommandActions env, else None
+    :param initial_command: its command after a reset (the teacher's default: phase 1's action)
+    :param append_command: whether its observation holds the command's values
     """
 
     teacher: Any
@@ -90,6 +171,10 @@ class ScaledEnvSpec:
     coordinated: bool
     cycle_steps: int
     observation_names: tuple[str, ...]
+    # A ControllerCommandActions env (the Q-learner picks the teacher's command, not joint scales):
+    commands: tuple[dict[str, float], ...] | None = None
+    initial_command: int = 0
+    append_command: bool = True
 
 
 def read_scaled_env(

@@ -45,11 +45,18 @@ from tree_agents.nn_delayed_q.arguments import (
     check_phase_encoding,
     check_scales,
 )
+from tree_agents.nn_delayed_q.command_controller import CommandFeatures, NetCommandController
 from tree_agents.nn_delayed_q.controller import FeatureReader, NetController
 from tree_agents.nn_delayed_q.delayed_q import encode_joint_actions
 from tree_agents.nn_delayed_q.delayed_q_loop import run_delayed_q_learning
 from tree_agents.nn_delayed_q.imitation_loop import run_imitation
-from tree_agents.nn_delayed_q.make_env import is_scaled, read_scaled_env, wrap_for_nn_delayed_q
+from tree_agents.nn_delayed_q.make_env import (
+    is_commanded_vec_env,
+    is_scaled,
+    read_command_env,
+    read_scaled_env,
+    wrap_for_nn_delayed_q,
+)
 from tree_agents.nn_delayed_q.policies import NNDelayedQPolicy
 from tree_agents.nn_delayed_q.q_state import QStateEncoder, resolve_state_bins
 
@@ -67,6 +74,12 @@ class NNDelayedQ(BaseAlgorithm):
     ``joints``, ``scales``, ``coordinated`` and ``decision_interval``; a wrapped env brings its own
     (then those arguments must be None or agree with it).
 
+    A ``ControllerCommandActions`` env (``make_env.wrap_commands_for_nn_delayed_q``: a feedback teacher
+    such as ``baselines.BalancedGait``, its command and cycle phase in the observation) is the other
+    action set: the nets learn the teacher's *actions* for ``joints`` (from the paper's or the balance
+    inputs and the command), and phase 2's Q-learner picks the teacher's command per decision, one
+    ``Discrete`` head, credited ``delay`` decisions later.
+
     :param policy: ``"NNDelayedQPolicy"`` (alias ``"MlpPolicy"``) or the class
     :param env: the environment, see above
     :param learning_rate: the Q-learner's alpha, a float or a schedule of the remaining progress
@@ -83,6 +96,8 @@ class NNDelayedQ(BaseAlgorithm):
     :param imitation_chunk_size: examples per chunk (scored, logged, then trained on)
     :param imitation_gradient_steps: Adam steps after each chunk
     :param imitation_max_examples: newest examples kept for training
+    :param imitation_command_eps: in a command env, the share of phase 1's decisions that take a random
+        command instead of the teacher's default, so that the nets learn how the command moves the teacher
     :param hidden_sizes: the nets' sigmoid layers (the paper: (9, 3))
     :param phase_encoding: the nets' cycle-phase input, ``"linear"`` (the paper's t / cycle) or
         ``"sincos"`` (no jump at the cycle's wrap)
@@ -137,6 +152,7 @@ class NNDelayedQ(BaseAlgorithm):
         imitation_chunk_size: int = 500,
         imitation_gradient_steps: int = 200,
         imitation_max_examples: int = 200_000,
+        imitation_command_eps: float = 0.5,
         hidden_sizes: Sequence[int] = (9, 3),
         phase_encoding: str = "linear",
         net_output: str = "step",
@@ -176,6 +192,7 @@ class NNDelayedQ(BaseAlgorithm):
         self.imitation_chunk_size = check_int("imitation_chunk_size", imitation_chunk_size, 1)
         self.imitation_gradient_steps = check_int("imitation_gradient_steps", imitation_gradient_steps, 0)
         self.imitation_max_examples = check_int("imitation_max_examples", imitation_max_examples, 1)
+        self.imitation_command_eps = check_fraction("imitation_command_eps", imitation_command_eps)
         self.hidden_sizes = check_hidden_sizes(hidden_sizes)
         self.phase_encoding = check_phase_encoding(phase_encoding)
         self.net_output = check_net_output(net_output)
@@ -217,6 +234,9 @@ class NNDelayedQ(BaseAlgorithm):
         # (timesteps, per-joint held-out MSE, the same relative to the mean) after every chunk
         self.imitation_history: list[tuple[int, np.ndarray, np.ndarray]] = []
         self.exploration_rate = self.exploration_initial_eps
+        self.commands: tuple[dict[str, float], ...] | None = None  # a ControllerCommandActions env's command set
+        self.initial_command = 0
+        self.append_command = True
         if self.env is not None:
             self._read_env(self.env, joints, scales, coordinated)
         if _init_setup_model:
@@ -232,7 +252,16 @@ class NNDelayedQ(BaseAlgorithm):
         coordinated: bool | None = None,
     ) -> None:
         """Take the action set, the cycle and the teacher from the VecEnv's ScaledControllerActions."""
-        spec = read_scaled_env(env, joints, scales, coordinated)
+        if is_commanded_vec_env(env):
+            if scales is not None or coordinated is not None:
+                raise ValueError("scales and coordinated do not apply to a command env (leave them None)")
+            # set_env passes no joints: keep the ones the nets were built for.
+            spec = read_command_env(env, joints if joints is not None else getattr(self, "joint_names", None))
+        else:
+            spec = read_scaled_env(env, joints, scales, coordinated)
+        self.commands = spec.commands
+        self.initial_command = spec.initial_command
+        self.append_command = spec.append_command
         self.teacher = spec.teacher
         self.scales = spec.scales
         self.joint_names = spec.joint_names
@@ -245,13 +274,20 @@ class NNDelayedQ(BaseAlgorithm):
         self._setup_lr_schedule()
         self.set_random_seed(self.seed)
         self._rng = np.random.default_rng(self.seed)
-        self.reader = FeatureReader(
-            self.observation_names,
-            self.joint_names,
-            self.phase_encoding,
-            joint_angles=self.net_output == "step",
-            net_inputs=getattr(self, "net_inputs", "paper"),  # models saved before the option: the paper's
-        )
+        net_inputs = getattr(self, "net_inputs", "paper")  # models saved before the option: the paper's
+        if getattr(self, "commands", None) is not None:
+            # A feedback teacher's action depends on the state it acts on: the joint angles are inputs.
+            self.reader: FeatureReader | CommandFeatures = CommandFeatures(
+                self.observation_names, self.joint_names, self.phase_encoding, joint_angles=True, net_inputs=net_inputs
+            )
+        else:
+            self.reader = FeatureReader(
+                self.observation_names,
+                self.joint_names,
+                self.phase_encoding,
+                joint_angles=self.net_output == "step",
+                net_inputs=net_inputs,
+            )
         self.policy = self.policy_class(  # type: ignore[assignment]
             self.observation_space,
             self.action_space,
@@ -269,11 +305,17 @@ class NNDelayedQ(BaseAlgorithm):
             getattr(self, "state_bins", None),
         )
         n_scales, n_joints = len(self.scales), len(self.joint_names)
-        n_heads, n_actions = (1, n_scales**n_joints) if self.coordinated else (n_joints, n_scales)
-        unit = int(np.argmin(np.abs(self.scales - 1.0)))
-        self.unit_action = (
-            int(encode_joint_actions(np.full((1, n_joints), unit), n_scales)[0]) if self.coordinated else unit
-        )
+        if getattr(self, "commands", None) is not None:
+            # One head over the teacher's commands; "unchanged" is the teacher's own default command.
+            n_heads, n_actions = 1, len(self.commands)
+            self.unit_action = int(self.initial_command)
+            n_scales = n_actions
+        else:
+            n_heads, n_actions = (1, n_scales**n_joints) if self.coordinated else (n_joints, n_scales)
+            unit = int(np.argmin(np.abs(self.scales - 1.0)))
+            self.unit_action = (
+                int(encode_joint_actions(np.full((1, n_joints), unit), n_scales)[0]) if self.coordinated else unit
+            )
         # SB3's load restores the saved attributes before calling this: keep a loaded table.
         if self.q_table is None:
             self.q_table = np.zeros((self.encoder.n_states, n_heads, n_actions))
@@ -301,14 +343,24 @@ class NNDelayedQ(BaseAlgorithm):
         # owns it, also inside subprocess workers.
         self.env.env_method("set_wrapper_attr", "controller", controller)
 
-    def make_controller(self, teacher: Any = None) -> NetController:
+    def make_controller(self, teacher: Any = None) -> NetController | NetCommandController:
         """
         The nets as a ``ScaledControllerActions`` controller, e.g. to build an evaluation env:
-        ``ScaledControllerActions(env, model.make_controller(), ...)``.
+        ``ScaledControllerActions(env, model.make_controller(), ...)`` (in a command env: a
+        ``ControllerCommandActions`` controller).
 
         :param teacher: proposes the joints the nets do not drive; default: the model's teacher
         """
         teacher = self.teacher if teacher is None else teacher
+        if self.commands is not None:
+            return NetCommandController(
+                teacher,
+                self.policy.nets,
+                self.reader,  # type: ignore[arg-type]
+                self.joint_index,
+                tuple(self.commands[0]),
+                self.append_command,
+            )
         return NetController(
             teacher, self.policy.nets, self.reader, self.joint_index, self.net_output, self.cycle_steps
         )
