@@ -78,6 +78,86 @@ def bare_loop_rate(control: str, steps: int, frame_skip: int = 4, physics_hz: fl
     return rate
 
 
+def record_pd_commands(steps: int) -> tuple[list[list[float]], list[float], list[bool]]:
+    """Run ``HumanoidWalk-v1`` in ``control="pd"`` with the zero action and record what its servos sent
+    Bullet (the force bounds of every physics step, the position gains) and where its episodes ended,
+    so the bare loop can send the same commands and meet the same physics."""
+    env = gym.make("HumanoidWalk-v1", control="pd").unwrapped
+    sent: list[list[float]] = []
+    servos = env._servos
+    send = servos._motors
+
+    def record(**kwargs):
+        sent.append(kwargs["forces"])
+        send(**kwargs)
+
+    servos._motors = record
+    env.reset(seed=0)
+    ends = []
+    action = np.zeros(env.action_space.shape, dtype=np.float32)
+    for _ in range(steps):
+        _, _, terminated, truncated, _ = env.step(action)
+        ends.append(terminated or truncated)
+        if ends[-1]:
+            env.reset()
+    gains = list(servos._position_gains)
+    env.close()
+    return sent, gains, ends
+
+
+def bare_pd_loop_rate(steps: int, frame_skip: int = 4, physics_hz: float = 240.0) -> float:
+    """The engine's limit for physics-rate servos on v1's body: the commands the env's servos sent in a
+    recorded run, sent by raw pybullet calls before every physics step (beside reading the joints, as the
+    servos must), the foot contacts read after each (the env counts them at the physics rate), and the
+    state the env reads once per control step. The env's own cost is everything else: the PD arithmetic,
+    the contact counting, the observation."""
+    sent, gains, ends = record_pd_commands(steps)
+    cid = pybullet.connect(pybullet.DIRECT)
+    pybullet.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=cid)
+    pybullet.setGravity(0, 0, -9.81, physicsClientId=cid)
+    pybullet.setPhysicsEngineParameter(fixedTimeStep=1.0 / physics_hz, numSubSteps=1, physicsClientId=cid)
+    plane = pybullet.loadURDF("plane.urdf", physicsClientId=cid)
+    body = pybullet.loadMJCF(MODELS["humanoid17_v1"], physicsClientId=cid)[0]
+    ids, mids = [], []
+    for j in range(pybullet.getNumJoints(body, physicsClientId=cid)):
+        info = pybullet.getJointInfo(body, j, physicsClientId=cid)
+        if info[2] == pybullet.JOINT_REVOLUTE:
+            ids.append(j)
+            mids.append(0.5 * (info[8] + info[9]))
+        if info[12] == b"left_foot":
+            left = j
+        if info[12] == b"right_foot":
+            right = j
+    n = len(ids)
+    start_z = gym.make("HumanoidWalk-v1").unwrapped.body.start_position[2]
+    pybullet.resetBasePositionAndOrientation(body, (0, 0, start_z), (0, 0, 0, 1), physicsClientId=cid)
+    pybullet.setJointMotorControlArray(body, ids, pybullet.VELOCITY_CONTROL, forces=[0.0] * n, physicsClientId=cid)
+    start = pybullet.saveState(physicsClientId=cid)
+    ones = [1.0] * n
+    k = 0
+    t0 = time.perf_counter()
+    for i in range(steps):
+        for _ in range(frame_skip):
+            pybullet.getJointStates(body, ids, physicsClientId=cid)
+            pybullet.setJointMotorControlArray(
+                body, ids, pybullet.POSITION_CONTROL, targetPositions=mids, forces=sent[k],
+                positionGains=gains, velocityGains=ones, physicsClientId=cid,
+            )  # fmt: skip
+            k += 1
+            pybullet.stepSimulation(physicsClientId=cid)
+            pybullet.getContactPoints(bodyA=body, bodyB=plane, physicsClientId=cid)
+        pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
+        pybullet.getBaseVelocity(body, physicsClientId=cid)
+        pybullet.getJointStates(body, ids, physicsClientId=cid)
+        pybullet.getContactPoints(bodyA=body, bodyB=plane, physicsClientId=cid)
+        pybullet.getLinkStates(body, [left, right], physicsClientId=cid)
+        if ends[i]:
+            pybullet.restoreState(start, physicsClientId=cid)
+    rate = steps / (time.perf_counter() - t0)
+    pybullet.disconnect(cid)
+    return rate
+
+
 def env_rate(env: gym.Env, steps: int, action: np.ndarray | None = None) -> float:
     env.reset(seed=0)
     a = np.zeros(env.action_space.shape, dtype=np.float32) if action is None else action
@@ -162,6 +242,15 @@ def main() -> None:
             aided = max(aided, env_rate(aided_env, args.steps))
         print(f"{control:9s} bare loop {bare:7.0f} | env {plain:7.0f} ({plain / bare:.2f} of bare)"
               f" | env + balance aid {aided:7.0f} ({aided / bare:.2f})")  # fmt: skip
+    # control="pd" on v1 (zero action: mid-range targets, no offsets), against its own bare loop.
+    bare = pd = pd_aided = 0.0
+    for _ in range(args.repeats):
+        bare = max(bare, bare_pd_loop_rate(args.steps))
+        pd = max(pd, env_rate(gym.make("HumanoidWalk-v1", control="pd").unwrapped, args.steps))
+        pd_aided_env = gym.make("HumanoidWalk-v1", control="pd", balance_assist=True).unwrapped
+        pd_aided = max(pd_aided, env_rate(pd_aided_env, args.steps))
+    print(f"pd (v1)   bare loop {bare:7.0f} | env {pd:7.0f} ({pd / bare:.2f} of bare)"
+          f" | env + balance aid {pd_aided:7.0f} ({pd_aided / bare:.2f})")  # fmt: skip
     for name, rate in peers(args.steps).items():
         print(f"peer      {name:22s} {rate:7.0f} (zero action, resets on its own episode end)")
 

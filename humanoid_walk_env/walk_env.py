@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import math
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import gymnasium as gym
@@ -13,6 +14,7 @@ from gymnasium import spaces
 from humanoid_walk_env.balance_assist import BalanceAssist
 from humanoid_walk_env.body import MODELS, V0_MODELS, BodyState, Humanoid, euler_from_quaternion
 from humanoid_walk_env.foot_contacts import FootContactCounter
+from humanoid_walk_env.pd_servos import DEFAULT_KP, PDServos, joint_gains
 from humanoid_walk_env.sim import Simulation
 
 GRAVITY = 9.81  # m/s^2, as Simulation sets it
@@ -22,7 +24,7 @@ GRAVITY = 9.81  # m/s^2, as Simulation sets it
 HIGH_FRICTION = 1.0
 LOW_FRICTION = 0.1
 
-CONTROL_MODES = ("position", "torque")
+CONTROL_MODES = ("position", "torque", "pd")
 _TORSO_NAMES = (
     "torso_z",
     "torso_roll",
@@ -81,8 +83,13 @@ class HumanoidWalkEnv(gym.Env):
     With ``control="position"`` (default) an action is the joint targets normalised over each
     joint's range, ``target = low + (a + 1) / 2 * (high - low)``, tracked by position motors whose
     force is bounded by the torque limit. With ``control="torque"`` an action is the joint torque
-    as a fraction of its limit. Finite actions outside [-1, 1] are clipped; an action of the wrong
-    shape, or holding NaN or inf, raises ``ValueError``.
+    as a fraction of its limit. With ``control="pd"`` an action has ``2 * n_joints`` entries: the
+    normalised targets as in position control, then a torque offset per joint as a fraction of its
+    limit (``action_names`` ``<joint>_offset``), added to joint PD servos of stiffness ``pd_kp`` and
+    damping ``pd_kd`` that are recomputed at every physics step and solved implicitly, so stiff gains
+    do not chatter (``pd_servos.py``); servo and offset together stay within the torque limit.
+    Finite actions outside [-1, 1] are clipped; an action of the wrong shape, or holding NaN or inf,
+    raises ``ValueError``.
 
     ## Observation Space
     ``Box(-inf, inf, (10 + 2 * n_joints + 4,), float32)``; ``observation_names`` names every index.
@@ -140,7 +147,7 @@ class HumanoidWalkEnv(gym.Env):
     | argument | default | meaning |
     |---|---|---|
     | model | "humanoid17" (v1: "humanoid17_v1") | "humanoid17", "humanoid17_v1", "humanoid21" or "humanoid17_noankle" |
-    | control | "position" | "position" (joint targets) or "torque" |
+    | control | "position" | "position" (joint targets), "torque" or "pd" (servos + torque offsets) |
     | ground_friction | 1.0 (0.1 for Slippery) | lateral friction of the plane, >= 0 |
     | foot_friction | 1.0 | lateral friction of the feet, >= 0 |
     | frame_skip | 4 | physics steps per control step, >= 1 |
@@ -148,6 +155,8 @@ class HumanoidWalkEnv(gym.Env):
     | balance_assist | False | apply the torso's balance aid (``balance_assist.py``) |
     | physics_rate_contacts | True | count foot contacts after every physics step (False: once per control step) |
     | assist_kp, assist_kd | 1500, 150 | the aid's roll/pitch stiffness and damping (yaw: 300, 30) |
+    | pd_kp | None | pd servo stiffness, N m/rad: a number, one per joint or ``{name part: gain}`` (None: DEFAULT_KP) |
+    | pd_kd | None | servo damping, N m s/rad, in the same forms; None: ``pd_kp / 10`` |
     | forward_reward_weight | 1.0 | weight of the forward velocity |
     | ctrl_cost_weight | 0.0 | weight of ``sum(action ** 2)`` |
     | healthy_reward | 0.0 | reward per step while healthy |
@@ -169,7 +178,8 @@ class HumanoidWalkEnv(gym.Env):
       v0's, and the head features measure the head from it; the position motors' force is capped at
       the torque limits with or without the aid (v0 unaided: 4x). Every reset also drops Bullet's cached
       contact manifolds (in all versions), so torque-mode episodes no longer depend on the episode
-      before; v0's first-episode numbers are unchanged. Measurements: ``docs/humanoid_walk_v1.md``.
+      before; v0's first-episode numbers are unchanged. ``control="pd"`` (physics-rate servos with torque
+      offsets) is new in this version and works on every body. Measurements: ``docs/humanoid_walk_v1.md``.
     - v0: initial version. Without the aid, v0 took a control step's physics steps in one ``stepSimulation``
       call (``numSubSteps``), where Bullet caps a position motor's impulse per physics step at its force
       times the whole control step: the motors' effective force cap is ``frame_skip`` times the torque
@@ -196,6 +206,8 @@ class HumanoidWalkEnv(gym.Env):
         physics_rate_contacts: bool = True,
         assist_kp: float = 1500.0,
         assist_kd: float = 150.0,
+        pd_kp: float | Sequence[float] | Mapping[str, float] | None = None,
+        pd_kd: float | Sequence[float] | Mapping[str, float] | None = None,
         forward_reward_weight: float = 1.0,
         ctrl_cost_weight: float = 0.0,
         healthy_reward: float = 0.0,
@@ -229,10 +241,23 @@ class HumanoidWalkEnv(gym.Env):
         # The aid is feedback at the physics rate and the foot contacts are counted at it: either
         # steps the physics one step per stepSimulation call.
         self.physics_rate_contacts = bool(physics_rate_contacts)
-        manual = self.balance_assist or self.physics_rate_contacts
+        manual = self.balance_assist or self.physics_rate_contacts or control == "pd"
         self._sim = Simulation(physics_hz, int(frame_skip), manual_substeps=manual, gui=render_mode == "human")
         ground = self._sim.add_ground(self.ground_friction)
         self.body = Humanoid(self._sim.client, model, ground, foot_friction=foot_friction)
+        # Gains by joint name need the body's joints: checked here, closing the client if they are bad.
+        try:
+            kp = joint_gains("pd_kp", DEFAULT_KP if pd_kp is None else pd_kp, self.body.joint_names)
+            kd = joint_gains("pd_kd", kp / 10.0 if pd_kd is None else pd_kd, self.body.joint_names)
+        except ValueError:
+            self._sim.close()
+            raise
+        self._servos: PDServos | None = None
+        if control == "pd":
+            self._servos = PDServos(
+                self._sim.client, self.body.body_id, self.body.joint_ids, kp, kd, self.body.torque_limits,
+                1.0 / float(physics_hz),
+            )  # fmt: skip
         self._before_substep = None
         feet = (self.body.left_foot, self.body.right_foot)
         self._contacts = FootContactCounter(
@@ -240,7 +265,9 @@ class HumanoidWalkEnv(gym.Env):
         )
         self._after_substep = self._contacts.sample if manual else None
         self._torques_by_substep = False
-        if manual and not self.balance_assist:
+        if control == "pd":
+            self._before_substep = self._servos.apply  # the aid, if any, chains it below
+        elif manual and not self.balance_assist:
             # v0 without the aid as it was with numSubSteps (Version History): the same motor cap, and
             # a torque command (cleared after every stepSimulation call) resent every physics step.
             if control == "torque":
@@ -261,6 +288,14 @@ class HumanoidWalkEnv(gym.Env):
                     apply_aid()
 
                 self._before_substep = before_substep
+            elif control == "pd":
+                apply_servos = self._servos.apply
+
+                def before_substep() -> None:
+                    apply_servos()
+                    apply_aid()
+
+                self._before_substep = before_substep
             else:
                 self._before_substep = apply_aid
         self._torques: list[float] = []
@@ -272,6 +307,8 @@ class HumanoidWalkEnv(gym.Env):
         n = self.body.n_joints
         self.joint_names: tuple[str, ...] = self.body.joint_names
         self.action_names = self.joint_names
+        if control == "pd":  # the targets, then the torque offsets
+            self.action_names = self.joint_names + tuple(f"{j}_offset" for j in self.joint_names)
         self.observation_names: tuple[str, ...] = (
             _TORSO_NAMES
             + tuple(f"{j}_pos" for j in self.joint_names)
@@ -286,8 +323,8 @@ class HumanoidWalkEnv(gym.Env):
         self.dt = self._sim.dt
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self.dt)}
 
-        self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
-        self._action_shape = (n,)
+        self._action_shape = (len(self.action_names),)
+        self.action_space = spaces.Box(-1.0, 1.0, self._action_shape, dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, (len(self.observation_names),), dtype=np.float32)
 
         self._initial_q = np.clip(np.zeros(n), self.joint_lower, self.joint_upper)
@@ -390,6 +427,9 @@ class HumanoidWalkEnv(gym.Env):
         if self.control == "position":
             self.body.set_position_targets(q)  # hold the start pose until the first action
             self._command = q
+        elif self.control == "pd":
+            self._servos.command(q, np.zeros(n))  # the servos hold the start pose until the first action
+            self._command = q
         else:
             self._command = np.zeros(n)  # no torque until the first action
         self._state = self.body.read()
@@ -414,6 +454,10 @@ class HumanoidWalkEnv(gym.Env):
         if self.control == "position":
             self._command = self._joint_mid + action * self._joint_half
             self.body.set_position_targets(self._command)
+        elif self.control == "pd":
+            n = self.body.n_joints
+            self._command = self._joint_mid + action[:n] * self._joint_half
+            self._servos.command(self._command, action[n:] * self.body.torque_limits)
         else:
             self._command = action * self.body.torque_limits
             self._torques = self._command.tolist()
@@ -501,6 +545,8 @@ class HumanoidWalkEnv(gym.Env):
         # PyBullet reports no applied motor torque under TORQUE_CONTROL (always 0): there the
         # commanded torques, which both the unaided and the aided env apply for the whole control
         # step, are the applied ones.
+        if self.control == "pd":
+            return s.joint_torques + self._servos.offsets  # the motors' of the last physics step, plus the offsets
         return self._command if self.control == "torque" else s.joint_torques
 
     def _checked_action(self, action) -> np.ndarray:
@@ -550,7 +596,17 @@ class HumanoidWalkEnv(gym.Env):
 
 #: What belongs to the env's own PyBullet client and is built anew when a pickled env is restored.
 _REBUILT_ON_UNPICKLE = frozenset(
-    {"_sim", "body", "_before_substep", "_after_substep", "_contacts", "_snapshot", "_init_kwargs", "_assist"}
+    {
+        "_sim",
+        "body",
+        "_before_substep",
+        "_after_substep",
+        "_contacts",
+        "_snapshot",
+        "_init_kwargs",
+        "_assist",
+        "_servos",
+    }
 )
 
 

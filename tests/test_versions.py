@@ -85,3 +85,53 @@ def test_v1_position_motors_are_capped_at_the_torque_limits_with_or_without_the_
         env = gym.make("HumanoidWalk-v1", balance_assist=aid).unwrapped
         np.testing.assert_array_equal(env.body._forces, env.body.torque_limits)
         env.close()
+
+
+def test_v1_passes_both_checkers_in_pd_control():
+    from gymnasium.utils.env_checker import check_env as gym_check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    env = gym.make("HumanoidWalk-v1", control="pd")
+    assert env.action_space.shape == (34,)
+    assert env.unwrapped.action_names[17] == "abdomen_y_offset"
+    gym_check_env(env.unwrapped, skip_render_check=True)
+    sb3_check_env(gym.make("HumanoidWalk-v1", control="pd"), warn=False)
+    env.close()
+
+
+@pytest.mark.parametrize(
+    "kwargs, argument",
+    [
+        ({"pd_kp": -1.0}, "pd_kp"),
+        ({"pd_kd": float("nan")}, "pd_kd"),
+        ({"pd_kp": [100.0] * 3}, "pd_kp"),
+        ({"pd_kd": {"hip": 10.0}}, "pd_kd"),  # no key matches the knee
+        ({"pd_kp": "stiff"}, "pd_kp"),
+        ({"pd_kp": {"": True}}, "pd_kp"),
+    ],
+)
+def test_bad_pd_gains_raise_naming_the_argument(kwargs, argument):
+    with pytest.raises(ValueError, match=argument):
+        gym.make("HumanoidWalk-v1", control="pd", **kwargs)
+
+
+def test_stiff_pd_servos_hold_the_pose_without_chatter_and_offsets_add_torque():
+    # Explicit PD at 240 Hz chatters from kd ~10 on the ankles (findings); these servos are bounded
+    # by the explicit PD torque but solved implicitly, so even kp 3000 / kd 300 holds still.
+    env = gym.make("HumanoidWalk-v1", control="pd", pd_kp=3000.0, pd_kd=300.0).unwrapped
+    n = env.body.n_joints
+    env.reset(seed=0)
+    action = np.zeros(2 * n, dtype=np.float32)
+    action[:n] = env.target_to_action(env.joint_positions())
+    for _ in range(120):  # 2 s, no aid: box feet and stiff joints stand
+        obs, _, terminated, _, info = env.step(action)
+        assert not terminated
+    assert np.abs(env._state.joint_velocities).max() < 1.0
+    assert info["mechanical_power"] < 50.0
+    abdomen = env.joint_names.index("abdomen_y")
+    before = env.joint_positions()[abdomen]
+    action[n + abdomen] = 0.5  # +75 N m beside the servo bends the waist forward
+    for _ in range(30):
+        env.step(action)
+    assert env.joint_positions()[abdomen] - before > 0.02
+    env.close()

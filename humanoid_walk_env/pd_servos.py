@@ -1,0 +1,174 @@
+"""Joint PD servos recomputed at every physics step and solved implicitly, plus torque offsets: ``control="pd"``.
+
+A balancing controller needs stiff joint servos that do not chatter *and* direct torques at some joints
+(SIMBICON's stance hip holds the torso). PyBullet offers neither together: its position motors are
+implicit and stable but have no physical stiffness (they reach ``positionGain`` of the error per step,
+as hard as their force allows), its ``PD_CONTROL`` is explicit, and an explicit PD at 240 Hz chatters once
+``kd * dt / I > 2`` (findings: kd >= 10 on the ankles, whose foot has I = 0.008 kg m^2 about ankle_x).
+
+So before every physics step each joint's position motor gets:
+- the target velocity where the PD torque ``kp * (q* - q) - kd * qd`` is zero, ``qd = kp / kd * (q* - q)``
+  (``positionGain = dt * kp / kd``, ``velocityGain = 1``), and
+- a force bound equal to that PD torque's size, ``|kp * (q* - q) - kd * qd|`` (at most the torque limit
+  less the offset's size).
+
+While the PD torque would not overshoot, the motor applies exactly it: a PD servo of those gains. Where it
+would (a light foot, high damping), Bullet's solver applies only what reaching the zero-torque velocity
+takes, with the true inertia of the loaded body, contacts included: no chatter at any gains. (A diagonal
+"stable PD" with the mass matrix's ``M_ii`` was tried first: stable, but it weakened every stance joint,
+whose real load is the whole body, and the body crumpled.) The offsets are plain ``TORQUE_CONTROL``
+torques sent beside the motors.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import pybullet
+from pybullet_utils.bullet_client import BulletClient
+
+#: Default servo gains per joint, by the joint name's part (the first that matches): stiffness in
+#: N*m/rad; the damping is a tenth of it (N*m*s/rad). About four times the joint's torque limit
+#: per radian: the servo saturates 0.25 rad from its target.
+DEFAULT_KP: dict[str, float] = {
+    "hip_y": 1200.0,
+    "knee": 1000.0,
+    "hip_x": 800.0,
+    "hip_z": 600.0,
+    "abdomen": 600.0,
+    "ankle_y": 480.0,
+    "ankle_x": 320.0,
+    "shoulder": 240.0,
+    "elbow": 160.0,
+}
+
+
+def joint_gains(
+    name: str, value: float | Sequence[float] | Mapping[str, float], joint_names: Sequence[str]
+) -> np.ndarray:
+    """Per-joint gains from one number, one per joint, or a mapping from a part of the joint's name.
+
+    :param name: the argument's name, for the error message
+    :param value: a number >= 0 for every joint; a sequence of ``len(joint_names)`` of them in joint
+        order; or ``{name part: gain}``, where every joint takes the first key found in its name
+        (e.g. ``{"hip": 600, "knee": 500, "ankle": 200, "": 100}``, "" matching any)
+    :param joint_names: the joints, in action order
+    :raises ValueError: naming ``name``: a negative or non-finite gain, a wrong length, a joint no key matches
+    """
+    n = len(joint_names)
+    if isinstance(value, Mapping):
+        gains = []
+        for joint in joint_names:
+            key = next((k for k in value if k in joint), None)
+            if key is None:
+                raise ValueError(
+                    f'{name}: no key of {sorted(value)} is part of joint {joint!r}; add one ("" matches any)'
+                )
+            gains.append(value[key])
+    elif isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool):
+        gains = [value] * n
+    else:
+        try:
+            gains = list(value)
+        except TypeError:
+            raise ValueError(
+                f"{name} must be a number, {n} numbers or a mapping name part -> number, got {value!r}"
+            ) from None
+        if len(gains) != n:
+            raise ValueError(f"{name} must have one gain per joint ({n}), got {len(gains)}")
+    for joint, g in zip(joint_names, gains):
+        if (
+            isinstance(g, bool)
+            or not isinstance(g, (int, float, np.integer, np.floating))
+            or not math.isfinite(g)
+            or g < 0
+        ):
+            raise ValueError(f"{name}: the gain of {joint} must be a finite number >= 0, got {g!r}")
+    return np.asarray(gains, dtype=np.float64)
+
+
+class PDServos:
+    """The servos of one body: gains, the command of the control step, and the motor command of each physics step.
+
+    :param client: the body's physics client
+    :param body_id: the body
+    :param joint_ids: the actuated joints, in action order
+    :param kp: stiffness per joint, N*m/rad
+    :param kd: damping per joint, N*m*s/rad
+    :param torque_limits: per joint, N*m; the servo's and the offset's torque together stay within it
+    :param physics_dt: seconds per physics step
+    """
+
+    def __init__(
+        self,
+        client: BulletClient,
+        body_id: int,
+        joint_ids: Sequence[int],
+        kp: np.ndarray,
+        kd: np.ndarray,
+        torque_limits: np.ndarray,
+        physics_dt: float,
+    ) -> None:
+        self.kp = np.asarray(kp, dtype=np.float64)
+        self.kd = np.asarray(kd, dtype=np.float64)
+        self.torque_limits = np.asarray(torque_limits, dtype=np.float64)
+        self.dt = float(physics_dt)
+        n = len(joint_ids)
+        ids = list(joint_ids)
+        cid = client._client
+        self._get_joints = functools.partial(pybullet.getJointStates, body_id, ids, physicsClientId=cid)
+        self._motors = functools.partial(
+            pybullet.setJointMotorControlArray, body_id, ids, pybullet.POSITION_CONTROL, physicsClientId=cid
+        )
+        self._torques = functools.partial(
+            pybullet.setJointMotorControlArray, body_id, ids, pybullet.TORQUE_CONTROL, physicsClientId=cid
+        )
+        # The motor drives the joint toward the velocity where the PD torque is zero, qd = kp/kd * (q* - q):
+        # Bullet's position motor aims at positionGain * (q* - q) / dt, so positionGain = dt * kp / kd
+        # (a pure spring, kd = 0, aims at the target in one step: gain 1).
+        with np.errstate(divide="ignore"):
+            self._position_gains = np.where(self.kd > 0, np.minimum(self.dt * self.kp / self.kd, 1.0), 1.0).tolist()
+        self._velocity_gains = [1.0] * n
+        self._targets = np.zeros(n)
+        self._target_list = [0.0] * n
+        self._offsets = np.zeros(n)
+        self._offset_list: list[float] | None = None
+        self._servo_limits = self.torque_limits.copy()
+        #: The servos' torque bound of the last physics step plus the offsets (N*m): what the motors could
+        #: apply; the env reports the motors' actual torque.
+        self.offsets = self._offsets
+
+    def command(self, targets: np.ndarray, offsets: np.ndarray) -> None:
+        """Set the control step's targets (rad) and torque offsets (N*m, clipped to the torque limits).
+
+        :param targets: joint targets, radians
+        :param offsets: torques added to the servos', N*m
+        """
+        self._targets = targets
+        self._target_list = targets.tolist()
+        lim = self.torque_limits
+        self._offsets = np.minimum(np.maximum(offsets, -lim), lim)
+        self.offsets = self._offsets
+        # The offset comes first: the servo has what is left of the limit.
+        self._servo_limits = lim - np.abs(self._offsets)
+        self._offset_list = self._offsets.tolist() if self._offsets.any() else None
+
+    def apply(self) -> None:
+        """Send the motor command for the coming physics step (a ``before_substep`` hook)."""
+        q, qd, _, _ = zip(*self._get_joints())
+        # The explicit PD torque's size bounds the motor: where it would overshoot the zero-torque
+        # velocity within the step (light links, high damping), the solver applies only what reaching
+        # that velocity takes, with the true inertia of the loaded body (contacts included).
+        pd = np.abs(self.kp * (self._targets - np.array(q)) - self.kd * np.array(qd))
+        force = np.minimum(pd, self._servo_limits, out=pd).tolist()
+        self._motors(
+            targetPositions=self._target_list,
+            forces=force,
+            positionGains=self._position_gains,
+            velocityGains=self._velocity_gains,
+        )
+        if self._offset_list is not None:
+            self._torques(forces=self._offset_list)
