@@ -59,6 +59,20 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="override the agent's YAML, e.g. learning_rate:0.05 gamma:0.9",
     )
+    train.add_argument(
+        "--assist-curriculum",
+        nargs="*",
+        metavar="KEY:VALUE",
+        default=None,
+        help="lower the balance aid in stages while training (AssistCurriculum, docs/balance_aid.md), e.g. "
+        "--assist-curriculum factor:0.75 min_episode_length:600 velocity_fraction:0.7",
+    )
+    train.add_argument(
+        "--yaml-entry",
+        default=None,
+        metavar="NAME",
+        help="the agent's hyperparameter entry to use (default: the env id's), e.g. HumanoidWalk-v0-weaning",
+    )
     train.add_argument("--n-envs", type=int, default=None)
     train.add_argument("--vec-env", default="dummy", help=f"one of: {', '.join(VEC_ENVS)}")
     train.add_argument("--save-freq", type=int, default=-1, help="agent steps between checkpoints (-1: none)")
@@ -133,6 +147,10 @@ def _train(args: argparse.Namespace) -> int:
             eval_steps=args.eval_steps,
             save_freq=args.save_freq,
             verbose=args.verbose,
+            assist_curriculum=None
+            if args.assist_curriculum is None
+            else parse_key_values(args.assist_curriculum, "--assist-curriculum"),
+            yaml_entry=args.yaml_entry,
         )
     )
     import torch  # after the input checks: it takes seconds to import

@@ -24,6 +24,8 @@ class RunSettings:
     :param n_envs: number of parallel envs, or None
     :param algo_kwargs: every other key: keyword arguments of the algorithm
     :param env_id: the env id the entry is for (some builders read their own YAML defaults by it)
+    :param assist_curriculum: keyword arguments of ``AssistCurriculum`` (the entry's ``assist_curriculum``),
+        or None for a fixed aid
     """
 
     n_timesteps: float | None = None
@@ -33,6 +35,7 @@ class RunSettings:
     n_envs: int | None = None
     algo_kwargs: dict[str, Any] = field(default_factory=dict)
     env_id: str | None = None
+    assist_curriculum: dict[str, Any] | None = None
 
 
 def read_entry(path: pathlib.Path | None, env_id: str) -> dict[str, Any]:
@@ -63,6 +66,11 @@ def settings(entry: Mapping[str, Any], overrides: Mapping[str, Any]) -> RunSetti
     if not isinstance(env_kwargs, Mapping):
         raise UsageError(f"--hyperparams: env_kwargs must be a mapping, got {env_kwargs!r}")
     n_envs = merged.pop("n_envs", None)
+    curriculum = merged.pop("assist_curriculum", None)
+    if curriculum is True:
+        curriculum = {}
+    if curriculum is not None and curriculum is not False and not isinstance(curriculum, Mapping):
+        raise UsageError(f"--hyperparams: assist_curriculum must be a mapping or true/false, got {curriculum!r}")
     # rl-zoo3 keys this CLI does not apply: say so rather than pass them to the algorithm.
     for unsupported in ("normalize", "frame_stack", "callback", "vec_env_wrapper"):
         if unsupported in merged:
@@ -74,4 +82,5 @@ def settings(entry: Mapping[str, Any], overrides: Mapping[str, Any]) -> RunSetti
         env_kwargs=dict(env_kwargs),
         n_envs=None if n_envs is None else int(n_envs),
         algo_kwargs=merged,
+        assist_curriculum=dict(curriculum) if isinstance(curriculum, Mapping) else None,
     )

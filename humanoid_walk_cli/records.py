@@ -46,6 +46,8 @@ class RunSummary:
     :param train: the training totals (``WalkingSummary`` as a dict)
     :param evaluation: the evaluation totals after training, or None if there was none
     :param model_path: the saved model zip, or None for a fixed policy
+    :param assist_curriculum: what an aid curriculum reached (final and lowest walking kp, its history),
+        or None for a fixed aid
     """
 
     algo: str
@@ -59,6 +61,7 @@ class RunSummary:
     train: dict[str, float]
     evaluation: dict[str, float] | None
     model_path: str | None
+    assist_curriculum: dict[str, Any] | None = None
 
 
 def summary_dict(summary: WalkingSummary) -> dict[str, float]:

@@ -61,6 +61,9 @@ class TrainConfig:
     :param save_freq: agent steps between checkpoints (<= 0: none)
     :param run_id: the ``<env>_<id>`` folder number; None: one more than the latest
     :param verbose: SB3's verbosity
+    :param assist_curriculum: ``AssistCurriculum`` keyword arguments over the YAML's (``{}``: on with the
+        YAML's or the defaults); None: as the YAML says (off without an ``assist_curriculum`` entry)
+    :param yaml_entry: the agent's YAML entry to read (e.g. ``HumanoidWalk-v0-weaning``); None: ``env_id``'s
     """
 
     algo: str
@@ -79,6 +82,8 @@ class TrainConfig:
     save_freq: int = -1
     run_id: int | None = None
     verbose: int = 0
+    assist_curriculum: dict[str, Any] | None = None
+    yaml_entry: str | None = None
 
 
 @dataclass
@@ -115,7 +120,11 @@ def prepare(config: TrainConfig) -> PreparedRun:
         raise UsageError(f"--eval-steps: must be >= 0, got {config.eval_steps}")
     if not config.interval_seconds > 0:
         raise UsageError(f"--interval: must be > 0 seconds, got {config.interval_seconds}")
-    run_settings = settings(read_entry(spec.hyperparams_path(), config.env_id), config.hyperparams)
+    entry_name = config.yaml_entry or config.env_id
+    entry = read_entry(spec.hyperparams_path(), entry_name)
+    if config.yaml_entry is not None and not entry:
+        raise UsageError(f"--yaml-entry: {spec.name}'s YAML has no entry {config.yaml_entry!r}")
+    run_settings = settings(entry, config.hyperparams)
     run_settings.env_id = config.env_id
     if run_settings.env_wrapper is None:
         run_settings.env_wrapper = spec.default_wrapper
@@ -126,11 +135,37 @@ def prepare(config: TrainConfig) -> PreparedRun:
         run_settings.n_envs = 1
     if run_settings.n_envs < 1:
         raise UsageError(f"--n-envs: must be >= 1, got {run_settings.n_envs}")
+    if config.assist_curriculum is not None:
+        run_settings.assist_curriculum = {**(run_settings.assist_curriculum or {}), **config.assist_curriculum}
+    if run_settings.assist_curriculum is not None:
+        make_curriculum(run_settings.assist_curriculum)  # bad settings are refused before any env is built
+        if not env_kwargs.get("balance_assist", False):
+            raise UsageError("--assist-curriculum: needs the aid to lower (--env-kwargs balance_assist:true)")
     from stable_baselines3.common.utils import get_latest_run_id
 
     algo_dir = pathlib.Path(config.log_folder) / spec.name
     run_id = config.run_id if config.run_id is not None else get_latest_run_id(str(algo_dir), config.env_id) + 1
     return PreparedRun(config, spec, run_settings, env_kwargs, algo_dir / f"{config.env_id}_{run_id}")
+
+
+def make_curriculum(kwargs: dict[str, Any]) -> Any:
+    """An ``AssistCurriculum`` from its settings.
+
+    :param kwargs: its keyword arguments
+    :raises UsageError: an unknown or bad setting, named
+    """
+    import inspect
+
+    from humanoid_walk_env.assist_curriculum import AssistCurriculum
+
+    allowed = [p for p in inspect.signature(AssistCurriculum.__init__).parameters if p != "self"]
+    unknown = [k for k in kwargs if k not in allowed]
+    if unknown:
+        raise UsageError(f"--assist-curriculum: unknown setting(s) {unknown}; allowed: {', '.join(allowed)}")
+    try:
+        return AssistCurriculum(**kwargs)
+    except ValueError as error:
+        raise UsageError(f"--assist-curriculum: {error}") from error
 
 
 def _budget(run: PreparedRun, interval: int) -> int:
@@ -175,6 +210,7 @@ def _write_config(run: PreparedRun) -> None:
         "env_wrapper": run.settings.env_wrapper,
         "env_kwargs": run.env_kwargs,
         "n_envs": run.settings.n_envs,
+        **({"assist_curriculum": run.settings.assist_curriculum} if run.settings.assist_curriculum is not None else {}),
         **run.settings.algo_kwargs,
     }
     (config_dir / "config.yml").write_text(yaml.safe_dump(used, sort_keys=False))
@@ -246,6 +282,7 @@ def execute(
     tb_name = f"{spec.name}_s{config.seed}"
     agent = spec.build(venv, run.settings, config.seed, tb_root)
     model_path: str | None = None
+    curriculum: Any = None
     metrics: WalkingMetrics | None = None
     interrupted = False
     start = time.perf_counter()
@@ -253,6 +290,9 @@ def execute(
         if spec.learner:
             callback = WalkingMetricsCallback(interval_seconds=config.interval_seconds)
             callbacks: list[Any] = [callback]
+            if run.settings.assist_curriculum is not None:
+                curriculum = make_curriculum(run.settings.assist_curriculum)
+                callbacks.append(curriculum)
             if config.save_freq > 0:
                 callbacks.append(
                     CheckpointCallback(max(config.save_freq // n_envs, 1), str(run.run_dir), name_prefix="rl_model")
@@ -280,9 +320,14 @@ def execute(
         wall_time = time.perf_counter() - start
         venv.flush()
         venv.close()
+    reached = _curriculum_result(curriculum)
+    if reached is not None:
+        _record_reached(run, reached)
     evaluation = None
     if config.eval_steps > 0 and not interrupted:
-        evaluation = evaluate(run, agent, report, should_stop)
+        # A weaned agent is evaluated at the level its training ended at, not the one it started from.
+        kp = None if reached is None else reached["final_kp"]
+        evaluation = evaluate(run, agent, report, should_stop, assist_kp=kp)
     summary = RunSummary(
         algo=spec.name,
         env_id=config.env_id,
@@ -295,6 +340,7 @@ def execute(
         train=summary_dict(metrics.summary()) if metrics is not None else {},
         evaluation=evaluation,
         model_path=model_path,
+        assist_curriculum=reached,
     )
     write_intervals(run.run_dir / INTERVALS_FILE, metrics.intervals if metrics is not None else [])
     write_summary(run.run_dir / SUMMARY_FILE, summary)
@@ -306,6 +352,7 @@ def evaluate(
     agent: Any,
     report: Callable[[int], Any] | None = None,
     should_stop: Callable[[], bool] | None = None,
+    assist_kp: float | None = None,
 ) -> dict[str, float] | None:
     """Deterministic evaluation on fresh envs with their own seeds (``eval_steps`` control steps each);
     None if it was interrupted.
@@ -314,6 +361,7 @@ def evaluate(
     :param agent: the trained agent
     :param report: progress, or None
     :param should_stop: polled every step, or None
+    :param assist_kp: evaluate at this aid level (``set_assist``, kd = kp / 10); None: the env's own
     """
     from humanoid_walk_cli.progress import ProgressVecEnv, StopRequested
     from humanoid_walk_env.metrics import run_policy
@@ -322,6 +370,8 @@ def evaluate(
     # As many envs as in training: SB3's set_env refuses any other number.
     n_envs = int(run.settings.n_envs or 1)
     venv = ProgressVecEnv(build_venv(run, n_envs, seed, monitor=False), report, should_stop)
+    if assist_kp is not None:
+        venv.env_method("set_assist", assist_kp, assist_kp / 10.0)
     if run.spec.learner:
         # A learner may equip its env with what it learned (NNDelayedQ installs its nets as the
         # wrapper's controller): without this the fresh env would run the teacher instead.
@@ -334,3 +384,25 @@ def evaluate(
         venv.flush()
         venv.close()
     return summary_dict(metrics.summary())
+
+
+def _curriculum_result(curriculum: Any) -> dict[str, Any] | None:
+    """What an ``AssistCurriculum`` reached (None without one, or before it started)."""
+    if curriculum is None or not curriculum.state:
+        return None
+    state = curriculum.state
+    return {
+        "final_kp": float(state["kp"]),
+        "lowest_walking_kp": float(state["lowest_met_kp"]),
+        "start_kp": float(state["start_kp"]),
+        "stages": int(state["stage"]),
+        "history": [[int(step), float(kp)] for step, kp in state["history"]],
+    }
+
+
+def _record_reached(run: PreparedRun, reached: dict[str, Any]) -> None:
+    """Add the aid level the curriculum reached to the run's ``config.yml`` (``enjoy`` and readers see it)."""
+    path = run.run_dir / run.config.env_id / "config.yml"
+    used = yaml.safe_load(path.read_text()) or {}
+    used["assist_reached"] = {k: v for k, v in reached.items() if k != "history"}
+    path.write_text(yaml.safe_dump(used, sort_keys=False))

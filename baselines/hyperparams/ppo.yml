@@ -24,6 +24,35 @@ HumanoidWalk-v0: &humanoid
 HumanoidWalkSlippery-v0:
   <<: *humanoid
 
+# Weaning off the balance aid (docs/balance_aid.md): `humanoid-walk train --algo ppo --yaml-entry
+# HumanoidWalk-v0-weaning --vec-env subproc`. What a Humanoid user would give PPO: a reward for
+# staying up (healthy_reward 2 per control step), a small control cost, 2 envs, longer rollouts, a
+# wider net; the aid starts at kp 1500 and AssistCurriculum lowers it by 0.75 per stage whenever 5
+# episodes at the level average >= 600 control steps and >= 0.5 m/s (and >= 0.7 of the level's best).
+HumanoidWalk-v0-weaning:
+  <<: *humanoid
+  n_timesteps: !!float 6e5
+  n_envs: 2
+  env_kwargs:
+    balance_assist: true
+    healthy_reward: 2.0
+    ctrl_cost_weight: 0.01
+  n_steps: 2048
+  gamma: 0.99
+  gae_lambda: 0.95
+  policy_kwargs:
+    net_arch: [128, 128]
+    log_std_init: -1.0
+  assist_curriculum:
+    factor: 0.75
+    min_episode_length: 600
+    min_velocity: 0.5
+    velocity_fraction: 0.7
+    window: 5
+    floor: 50
+    patience: 60000
+    collapse_length: 150
+
 # v1 (body humanoid17_v1): the same settings, not yet tuned for the new body.
 HumanoidWalk-v1:
   <<: *humanoid
