@@ -30,7 +30,7 @@ class ScalarWriter(Protocol):
 
 
 def interval_scalars(record: IntervalRecord) -> dict[str, float]:
-    """The scalars an interval contributes (the cost of transport only where it is defined).
+    """The scalars an interval contributes (the cost of transport and the gait figures where defined).
 
     :param record: a finished interval
     """
@@ -45,6 +45,9 @@ def interval_scalars(record: IntervalRecord) -> dict[str, float]:
         KEY_COST_OF_TRANSPORT_WITH_ASSIST: record.cost_of_transport_with_assist,
     }
     scalars.update({key: value for key, value in optional.items() if not math.isnan(value)})
+    if record.gait is not None:
+        # ``gait/*``: only the figures the interval defines (a figure that is n/a leaves a gap).
+        scalars.update(record.gait.scalars())
     return scalars
 
 

@@ -15,6 +15,8 @@ from typing import Any
 import numpy as np
 
 from humanoid_walk_env.metrics.assist_tally import AssistTally
+from humanoid_walk_env.metrics.gait_events import GaitEvents
+from humanoid_walk_env.metrics.gait_parameters import GaitParameters, gait_parameters
 
 GRAVITY = 9.81
 
@@ -51,6 +53,7 @@ class IntervalRecord:
     :param assist_positive_work: work the aid did on the torso where it pushed along the motion, J (all envs)
     :param assist_negative_work: work where it braked, J (<= 0, all envs)
     :param cost_of_transport_with_assist: (energy + the aid's positive work) / (m g walked distance)
+    :param gait: the interval's gait parameters, pooled over envs (None: not measured)
     """
 
     control_steps: int
@@ -66,6 +69,7 @@ class IntervalRecord:
     assist_positive_work: float = _NAN
     assist_negative_work: float = _NAN
     cost_of_transport_with_assist: float = _NAN
+    gait: GaitParameters | None = None
 
 
 @dataclass(frozen=True)
@@ -84,6 +88,7 @@ class EpisodeRecord:
     :param assist_positive_work: the aid's positive work, J
     :param assist_negative_work: the aid's negative work, J (<= 0)
     :param cost_of_transport_with_assist: (energy + the aid's positive work) / (m g distance)
+    :param gait: the episode's gait parameters (None: not measured)
     """
 
     control_steps: int
@@ -98,6 +103,7 @@ class EpisodeRecord:
     assist_positive_work: float = _NAN
     assist_negative_work: float = _NAN
     cost_of_transport_with_assist: float = _NAN
+    gait: GaitParameters | None = None
 
 
 @dataclass(frozen=True)
@@ -119,6 +125,7 @@ class WalkingSummary:
     :param assist_positive_work: the aid's positive work, J (all envs)
     :param assist_negative_work: the aid's negative work, J (<= 0, all envs)
     :param cost_of_transport_with_assist: (energy + the aid's positive work) / (m g walked distance)
+    :param gait: the gait parameters of everything so far, pooled over envs and episodes
     """
 
     sim_time: float
@@ -136,6 +143,7 @@ class WalkingSummary:
     assist_positive_work: float = _NAN
     assist_negative_work: float = _NAN
     cost_of_transport_with_assist: float = _NAN
+    gait: GaitParameters | None = None
 
 
 def cost_of_transport(energy: float, total_mass: float, distance: float, min_distance: float) -> float:
@@ -213,6 +221,8 @@ class WalkingMetrics:
         self._episode_energy = np.zeros(self.n_envs)
         self._owed_fall_x = np.full(self.n_envs, np.nan)
         self._episode_assist = [AssistTally() for _ in range(self.n_envs)]
+        #: The gait events (heel strikes, toe-offs, stance) behind every record's ``gait``.
+        self.gait_events = GaitEvents(self.n_envs)
         self._reset_interval()
         self._total = {"steps": 0, "progress": 0.0, "walked": 0.0, "energy": 0.0, "falls": 0}
         self._total_assist = AssistTally()
@@ -240,6 +250,7 @@ class WalkingMetrics:
             self._episode_start_x[i] = x
         self._episode_steps[:] = 0
         self._episode_energy[:] = 0.0
+        self.gait_events.start(reset_infos)
 
     def update(
         self,
@@ -280,6 +291,7 @@ class WalkingMetrics:
             for tally in (self._iv_assist, self._episode_assist[i], self._total_assist):
                 tally.add(info, n, self.dt)
             self._x_prev[i] = x
+            self.gait_events.update(i, info)
             if bool(dones[i]):
                 new_episodes.append(self._end_episode(i, x, info, reset_infos))
         self.episodes.extend(new_episodes)
@@ -310,6 +322,7 @@ class WalkingMetrics:
             energy=energy,
             cost_of_transport=cost_of_transport(energy, self.total_mass, distance, self.min_cot_distance),
             **self._assist_fields(self._episode_assist[i], energy, distance),
+            gait=gait_parameters(self.gait_events.end_episode(i, reset_infos)),
         )
         if fell:
             self._iv_falls += 1
@@ -341,6 +354,7 @@ class WalkingMetrics:
             walked_distance=self._iv_walked,
             energy=self._iv_energy,
             **self._assist_fields(self._iv_assist, self._iv_energy, self._iv_walked),
+            gait=gait_parameters(self.gait_events.close_interval()),
         )
         self.intervals.append(record)
         self._reset_interval()
@@ -364,6 +378,7 @@ class WalkingMetrics:
             ),
             walked_distance=float(self._total["walked"]),
             **self._assist_fields(self._total_assist, self._total["energy"], self._total["walked"]),
+            gait=gait_parameters(self.gait_events.total()),
         )
 
     def _assist_fields(self, tally: AssistTally, energy: float, distance: float) -> dict[str, float]:
