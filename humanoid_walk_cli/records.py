@@ -64,12 +64,21 @@ class RunSummary:
     assist_curriculum: dict[str, Any] | None = None
 
 
-def summary_dict(summary: WalkingSummary) -> dict[str, float]:
-    """A ``WalkingSummary`` as plain floats (numpy scalars do not go into JSON).
+def summary_dict(summary: WalkingSummary) -> dict[str, Any]:
+    """A ``WalkingSummary`` as plain floats (numpy scalars do not go into JSON), its gait flattened:
+    ``gait`` (the word), ``gait_reason``, ``gait_contact_rate`` and ``gait_<figure>`` (None where n/a).
 
     :param summary: the totals
     """
-    return {key: float(value) for key, value in dataclasses.asdict(summary).items()}
+    out: dict[str, Any] = {}
+    for f in dataclasses.fields(summary):
+        value = getattr(summary, f.name)
+        if f.name == "gait":
+            if value is not None:
+                out.update(value.as_dict())
+        else:
+            out[f.name] = float(value)
+    return out
 
 
 def write_intervals(path: pathlib.Path, intervals: list[IntervalRecord]) -> None:

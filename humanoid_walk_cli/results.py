@@ -1,6 +1,6 @@
 """``results.csv`` and ``results.md``: per ground and agent, the mean and 95% interval over seeds of the
 final interval's velocity, the evaluation's velocity, distance, falls and cost of transport, and the
-budget and wall time of training."""
+budget and wall time of training; and each agent's gait (``gait_results``) beside typical adult walking."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ import pathlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from humanoid_walk_cli.gait_results import GAIT_COLUMNS, gait_heading, gait_word, legend, reference_row
 from humanoid_walk_cli.records import RunSummary
 from humanoid_walk_cli.stats import mean_ci
 
@@ -82,7 +83,8 @@ class Row:
     :param label: the agent's display name
     :param seeds: number of runs
     :param interrupted: runs stopped early
-    :param stats: per column key, (mean, 95% half-width)
+    :param stats: per column key (``COLUMNS`` and ``GAIT_COLUMNS``), (mean, 95% half-width)
+    :param gait: the evaluation's biomechanical gait word over the seeds (``gait_results.gait_word``)
     """
 
     env_id: str
@@ -91,6 +93,7 @@ class Row:
     seeds: int
     interrupted: int
     stats: dict[str, tuple[float, float]]
+    gait: str = "n/a"
 
 
 def rows(runs: Sequence[RunSummary], labels: dict[str, str]) -> list[Row]:
@@ -105,10 +108,11 @@ def rows(runs: Sequence[RunSummary], labels: dict[str, str]) -> list[Row]:
     out = []
     for (env_id, algo), group in groups.items():
         stats = {}
-        for column in COLUMNS:
+        for column in (*COLUMNS, *GAIT_COLUMNS):
             mean, half = mean_ci([column.value(r) for r in group])
             stats[column.key] = (float(mean), float(half))
-        out.append(Row(env_id, algo, labels.get(algo, algo), len(group), sum(r.interrupted for r in group), stats))
+        interrupted = sum(r.interrupted for r in group)
+        out.append(Row(env_id, algo, labels.get(algo, algo), len(group), interrupted, stats, gait_word(group)))
     return out
 
 
@@ -117,12 +121,13 @@ def write_csv(table: Sequence[Row], path: pathlib.Path) -> pathlib.Path:
     :param path: the CSV to write"""
     with path.open("w", newline="") as stream:
         writer = csv.writer(stream)
-        writer.writerow(
-            ["env_id", "algo", "seeds", "interrupted", *[f"{c.key}_{s}" for c in COLUMNS for s in ("mean", "ci95")]]
-        )
+        columns = (*COLUMNS, *GAIT_COLUMNS)
+        stems = [f"{c.key}_{s}" for c in columns for s in ("mean", "ci95")]
+        writer.writerow(["env_id", "algo", "seeds", "interrupted", "eval_gait", *stems])
         for row in table:
-            values = [v for c in COLUMNS for v in row.stats[c.key]]
-            writer.writerow([row.env_id, row.algo, row.seeds, row.interrupted, *[f"{v:.6g}" for v in values]])
+            values = [v for c in columns for v in row.stats[c.key]]
+            cells = ["n/a" if math.isnan(v) else f"{v:.6g}" for v in values]
+            writer.writerow([row.env_id, row.algo, row.seeds, row.interrupted, row.gait, *cells])
     return path
 
 
@@ -143,13 +148,18 @@ def markdown(table: Sequence[Row], header: str = "") -> str:
     lines = [header.rstrip(), ""] if header else []
     for env_id in dict.fromkeys(r.env_id for r in table):
         lines += [f"### {env_id}", ""]
-        lines.append("| agent | seeds | " + " | ".join(c.heading for c in COLUMNS) + " |")
-        lines.append("|---|---|" + "---|" * len(COLUMNS))
+        lines.append("| agent | seeds | eval gait | " + " | ".join(c.heading for c in COLUMNS) + " |")
+        lines.append("|---|---|---|" + "---|" * len(COLUMNS))
         for row in (r for r in table if r.env_id == env_id):
             seeds = f"{row.seeds}" + (f" ({row.interrupted} interrupted)" if row.interrupted else "")
             cells = [_cell(*row.stats[c.key], c.digits) for c in COLUMNS]
-            lines.append(f"| {row.label} | {seeds} | " + " | ".join(cells) + " |")
-        lines.append("")
+            lines.append(f"| {row.label} | {seeds} | {row.gait} | " + " | ".join(cells) + " |")
+        lines += ["", f"Gait in evaluation, {env_id}:", "", gait_heading(), "|---|---|" + "---|" * len(GAIT_COLUMNS)]
+        lines.append(reference_row())
+        for row in (r for r in table if r.env_id == env_id):
+            cells = [_cell(*row.stats[c.key], c.digits) for c in GAIT_COLUMNS]
+            lines.append(f"| {row.label} | {row.gait} | " + " | ".join(cells) + " |")
+        lines += ["", legend(), ""]
     lines.append("Each cell: mean ± half-width of the 95% interval over seeds (Student's t); one seed: no interval.")
     return "\n".join(lines) + "\n"
 

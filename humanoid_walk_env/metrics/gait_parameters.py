@@ -184,6 +184,16 @@ class GaitParameters:
         out[KEY_PREFIX + "walks"] = float(self.walks)
         return out
 
+    def as_dict(self) -> dict[str, str | float | None]:
+        """Flat, for JSON: ``gait`` (the word), ``gait_reason``, ``gait_contact_rate`` and ``gait_<figure>``
+        (a float, or None where n/a)."""
+        out: dict[str, str | float | None] = {"gait": self.gait}
+        for f in fields(self):
+            if f.name != "gait":
+                value = getattr(self, f.name)
+                out[f"gait_{f.name}"] = value if value is None or isinstance(value, str) else float(value)
+        return out
+
     def describe(self) -> str:
         """One line for a console: the word and the main figures, or why they are missing."""
         if self.gait == "n/a":
