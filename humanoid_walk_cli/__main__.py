@@ -88,6 +88,9 @@ def build_parser() -> argparse.ArgumentParser:
     enjoy.add_argument("--episodes", type=int, default=1)
     enjoy.add_argument("--video", default=None, metavar="OUT.mp4", help="record the first episode (headless)")
     enjoy.add_argument("--stochastic", action="store_true", help="sample actions instead of the greedy ones")
+    enjoy.add_argument(
+        "--gait-cycle", default=None, metavar="OUT.png", help="draw hip, knee, ankle over the normalised stride"
+    )
     enjoy.add_argument("--seed", type=int, default=0)
     enjoy.add_argument(
         "--env-kwargs",
@@ -207,12 +210,17 @@ def _enjoy(args: argparse.Namespace) -> int:
         deterministic=not args.stochastic,
         seed=args.seed,
         env_kwargs=parse_key_values(args.env_kwargs, "--env-kwargs"),
+        gait_cycle=args.gait_cycle,
     )
     for k, r in enumerate(results):
         end = "fell" if r.fell else "time limit"
         print(f"episode {k}: distance {r.distance:.2f} m, velocity {r.velocity:.2f} m/s, {r.length} steps ({end})")
+        if r.gait is not None:
+            print(f"  gait: {r.gait.describe()}")
     if args.video:
         print(f"enjoy: video of episode 0 written to {args.video}")
+    if args.gait_cycle:
+        print(f"enjoy: gait cycle written to {args.gait_cycle}")
     return 0
 
 

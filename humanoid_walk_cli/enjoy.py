@@ -1,5 +1,6 @@
-"""``enjoy``: run a saved agent for a few episodes, print each episode's distance and velocity, and
-optionally record the first one as a headless mp4 (PyBullet's rgb_array renderer, no GUI)."""
+"""``enjoy``: run a saved agent for a few episodes, print each episode's distance, velocity and gait, and
+optionally record the first one as a headless mp4 (PyBullet's rgb_array renderer, no GUI) and draw the gait
+cycle of all of them (``gait_cycle.png``: hip, knee and ankle over the normalised stride)."""
 
 from __future__ import annotations
 
@@ -21,6 +22,8 @@ from humanoid_walk_cli.parsing import UsageError
 
 if TYPE_CHECKING:
     from humanoid_walk_env.metrics import EpisodeRecord
+    from humanoid_walk_env.metrics.gait_cycle import GaitCycleRecorder
+    from humanoid_walk_env.metrics.gait_parameters import GaitParameters
 
 
 @dataclass(frozen=True)
@@ -31,12 +34,32 @@ class EpisodeResult:
     :param velocity: distance / simulated duration, m/s
     :param length: control steps
     :param fell: True if it ended in a fall
+    :param gait: the episode's gait parameters (``gait.describe()`` for a line)
     """
 
     distance: float
     velocity: float
     length: int
     fell: bool
+    gait: GaitParameters | None = None
+
+
+class _JointRecorder(gym.Wrapper):
+    """Hands every control step's joint angles and info to a GaitCycleRecorder (innermost, under any
+    action-repeat wrapper, so the cycle is sampled at the control rate)."""
+
+    def __init__(self, env: gym.Env, recorder: GaitCycleRecorder) -> None:
+        super().__init__(env)
+        self.recorder = recorder
+
+    def reset(self, **kwargs: Any) -> tuple[Any, dict[str, Any]]:
+        self.recorder.end_episode()
+        return self.env.reset(**kwargs)
+
+    def step(self, action: Any) -> tuple[Any, Any, bool, bool, dict[str, Any]]:
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        self.recorder.record(self.env.unwrapped.joint_positions(), info)
+        return obs, reward, terminated, truncated, info
 
 
 def find_run(log_folder: str, algo: str, env_id: str, exp_id: int = 0) -> pathlib.Path:
@@ -105,6 +128,7 @@ def watch(
     deterministic: bool = True,
     seed: int | None = 0,
     env_kwargs: Mapping[str, Any] | None = None,
+    gait_cycle: str | None = None,
 ) -> list[EpisodeResult]:
     """Run the saved agent for ``episodes`` episodes.
 
@@ -118,6 +142,7 @@ def watch(
     :param seed: seed of the first reset
     :param env_kwargs: env arguments that win over the ones the run was trained with (``--env-kwargs``,
         train's syntax: e.g. another aid level or ground friction)
+    :param gait_cycle: draw the episodes' gait cycle into this PNG path, or None
     :return: one result per episode
     """
     spec = get_algo(algo)
@@ -127,16 +152,27 @@ def watch(
     if video is not None and not video.endswith(".mp4"):
         raise UsageError(f"--video: must be a path ending in .mp4, got {video!r}")
     overrides = normalise_env_kwargs(env_kwargs or {})
+    if gait_cycle is not None and not gait_cycle.endswith(".png"):
+        raise UsageError(f"--gait-cycle: must be a path ending in .png, got {gait_cycle!r}")
     run_dir = find_run(log_folder, algo, env_id, exp_id)
     config = read_config(run_dir, env_id)
     # A folder that does not exist yet: RecordVideo warns about overwriting an existing one.
     video_dir = str(pathlib.Path(tempfile.mkdtemp(prefix="humanoid-walk-")) / "video") if video else None
 
-    def recorder(env: gym.Env) -> gym.Env:
-        from gymnasium.wrappers import RecordVideo
+    cycles: GaitCycleRecorder | None = None
 
-        assert video_dir is not None
-        return RecordVideo(env, video_dir, episode_trigger=lambda k: k == 0, name_prefix="episode")
+    def inner(env: gym.Env) -> gym.Env:
+        nonlocal cycles
+        if gait_cycle is not None:
+            from humanoid_walk_env.metrics.gait_cycle import GaitCycleRecorder
+
+            cycles = GaitCycleRecorder(env.unwrapped.joint_names)
+            env = _JointRecorder(env, cycles)
+        if video_dir is not None:
+            from gymnasium.wrappers import RecordVideo
+
+            env = RecordVideo(env, video_dir, episode_trigger=lambda k: k == 0, name_prefix="episode")
+        return env
 
     try:
         env = make_env(
@@ -144,10 +180,12 @@ def watch(
             {**(config.get("env_kwargs") or {}), **overrides},
             config.get("env_wrapper"),
             render_mode="rgb_array" if video else None,
-            inner_wrapper=recorder if video else None,
+            inner_wrapper=inner if (video or gait_cycle) else None,
         )
     except ValueError as error:  # the env rejects a value: a usage error, not a traceback
         raise UsageError(f"--env-kwargs: {error}") from error
+    base = env.unwrapped
+    aid = f"aid kp {base.assist_kp:g}" if getattr(base, "balance_assist", False) else "no aid"
     try:
         agent = load_agent(spec, run_dir, env_id, config, env)
         results = [_episode(agent, env, deterministic, None if seed is None else seed + k) for k in range(episodes)]
@@ -155,6 +193,11 @@ def watch(
         env.close()  # closes the recorder too, which writes the mp4
     if video_dir is not None and video is not None:
         _move_video(video_dir, video)
+    if gait_cycle is not None and cycles is not None:
+        from humanoid_walk_cli.gait_plot import plot_gait_cycle
+
+        title = f"{spec.label} on {env_id} ({aid}), {episodes} episode(s) from seed {seed}"
+        plot_gait_cycle(cycles.cycles(), pathlib.Path(gait_cycle), title)
     return results
 
 
@@ -178,7 +221,7 @@ def _episode(agent: Any, env: gym.Env, deterministic: bool, seed: int | None) ->
         if ended:
             record = ended[0]
     seconds = record.length * base.dt
-    return EpisodeResult(record.distance, record.distance / seconds, record.length, record.fell)
+    return EpisodeResult(record.distance, record.distance / seconds, record.length, record.fell, record.gait)
 
 
 def _move_video(video_dir: str, target: str) -> None:

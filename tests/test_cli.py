@@ -47,9 +47,12 @@ def test_tiny_compare_writes_every_file_with_every_agent(tmp_path: pathlib.Path)
     with (out / "results.csv").open() as stream:
         rows = list(csv.DictReader(stream))
     assert {(r["env_id"], r["algo"]) for r in rows} == {(e, a) for e in ENVS for a in ALGOS}
+    # Every agent's gait has its biomechanical word (n/a when the evaluation was too short for a stride).
+    assert all(r["eval_gait"] in ("walk", "run", "hop", "skip", "n/a") for r in rows), [r["eval_gait"] for r in rows]
     markdown = (out / "results.md").read_text()
     for spec in ALGOS.values():
         assert f"| {spec.label} |" in markdown
+    assert markdown.count("(reference)* | walk |") == len(ENVS)
     for env_id in ENVS:
         tb_runs = {p.name for p in (out / "tb" / env_id).iterdir()}
         for algo, spec in ALGOS.items():
@@ -70,10 +73,15 @@ def test_train_then_enjoy_a_saved_model(tmp_path: pathlib.Path) -> None:
     model = tmp_path / "logs" / "tree-q" / "HumanoidWalk-v0_1" / "HumanoidWalk-v0.zip"
     assert model.exists()
     assert str(model.relative_to(tmp_path)) in trained.stdout
-    enjoyed = run_cli("enjoy", "--algo", "tree-q", "-f", "logs", "--episodes", "2", cwd=tmp_path)
+    cycle = tmp_path / "cycle.png"
+    enjoyed = run_cli(
+        "enjoy", "--algo", "tree-q", "-f", "logs", "--episodes", "2", "--gait-cycle", str(cycle), cwd=tmp_path
+    )
     assert enjoyed.returncode == 0, enjoyed.stderr[-3000:]
     lines = [line for line in enjoyed.stdout.splitlines() if line.startswith("episode ")]
     assert len(lines) == 2 and all("distance" in line and "m/s" in line for line in lines)
+    assert sum(line.startswith("  gait: ") for line in enjoyed.stdout.splitlines()) == 2
+    assert cycle.stat().st_size > 10_000
 
 
 @pytest.mark.parametrize("algo", ["hand-coded", "tree-q"])

@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+import pathlib
 
 import gymnasium as gym
 import numpy as np
@@ -235,4 +236,40 @@ def test_control_rate_contacts_are_labelled_as_such():
     env = gym.make("HumanoidWalk-v0", physics_rate_contacts=False, max_episode_steps=40)
     p = run_policy(HandCodedGait(env), env, 40, seed=0).summary().gait
     assert p.contact_rate == "control"
+    env.close()
+
+
+def test_the_gait_cycle_of_the_hand_coded_gait_has_its_strides_and_toe_off(tmp_path: pathlib.Path):
+    from humanoid_walk_cli.gait_plot import plot_gait_cycle
+    from humanoid_walk_env.metrics.gait_cycle import CYCLE_POINTS, GaitCycleRecorder
+
+    env = gym.make("HumanoidWalk-v0", balance_assist=True)
+    gait = HandCodedGait(env)
+    recorder = GaitCycleRecorder(env.unwrapped.joint_names)
+    obs, _ = env.reset(seed=11)
+    state = None
+    for k in range(240):
+        action, state = gait.predict(obs, state=state, episode_start=np.array([k == 0]))
+        obs, _, _, _, info = env.step(action)
+        recorder.record(env.unwrapped.joint_positions(), info)
+    left, right = recorder.cycles()
+    for leg in (left, right):
+        # 4 s of a 1 s cycle: 3 complete strides per leg at least.
+        assert leg.strides >= 3
+        knee = leg.angles["knee flexion"]
+        assert knee.shape == (leg.strides, CYCLE_POINTS)
+        assert knee.min() > 0.0  # the knee never hyperextends (its range stops at -2 degrees)
+        assert knee.max() - knee.min() > 30.0  # it flexes in swing
+        assert 20.0 < np.mean(leg.toe_off) < 60.0
+    path = plot_gait_cycle((left, right), tmp_path / "cycle.png", "hand-coded")
+    assert path.stat().st_size > 10_000
+    env.close()
+
+
+def test_the_gait_cycle_of_a_body_without_ankles_leaves_that_panel_empty():
+    from humanoid_walk_env.metrics.gait_cycle import GaitCycleRecorder
+
+    env = gym.make("HumanoidWalk-v0", model="humanoid17_noankle")
+    left, _ = GaitCycleRecorder(env.unwrapped.joint_names).cycles()
+    assert left.angles["ankle dorsiflexion"] is None and left.strides == 0
     env.close()
