@@ -19,6 +19,9 @@ from humanoid_walk_env.wrappers import COMMAND_PREFIX, PHASE_NAME
 from tree_agents.nn_delayed_q.controller import FeatureReader
 from tree_agents.nn_delayed_q.nets import JointNets
 
+#: The suffix of a torque offset's action name in ``control="pd"``.
+OFFSET_SUFFIX = "_offset"
+
 
 class CommandFeatures:
     """The nets' inputs in a command env: :class:`FeatureReader`'s (phase, contacts, joint angles,
@@ -26,7 +29,8 @@ class CommandFeatures:
 
     :param observation_names: the wrapped observation's names (``command_<name>`` entries and
         ``cycle_phase`` appended by ``ControllerCommandActions``)
-    :param joints: the joints the nets drive (their angles are inputs with ``joint_angles``)
+    :param joints: the action entries the nets drive (``<joint>`` or ``<joint>_offset``: each joint's
+        angle is an input once, with ``joint_angles``)
     :param phase_encoding: ``"linear"`` or ``"sincos"``
     :param joint_angles: include the joints' angles
     :param net_inputs: ``"paper"`` or ``"balance"``
@@ -43,7 +47,9 @@ class CommandFeatures:
         names = list(observation_names)
         if PHASE_NAME not in names:
             raise ValueError(f"observation_names lacks {PHASE_NAME!r} (ControllerCommandActions(append_phase=True))")
-        self.reader = FeatureReader(names, joints, phase_encoding, joint_angles=joint_angles, net_inputs=net_inputs)
+        # A joint's angle once, whether the nets drive its target, its torque offset or both.
+        angles = list(dict.fromkeys(j.removesuffix(OFFSET_SUFFIX) for j in joints))
+        self.reader = FeatureReader(names, angles, phase_encoding, joint_angles=joint_angles, net_inputs=net_inputs)
         self._phase = names.index(PHASE_NAME)
         self._command = np.array([i for i, n in enumerate(names) if n.startswith(COMMAND_PREFIX)], dtype=np.int64)
         self.n_inputs = self.reader.n_inputs + len(self._command)

@@ -110,23 +110,30 @@ def read_command_env(env: VecEnv, joints: Sequence[str] | None = None) -> Scaled
     """The command set, the cycle and the teacher of the VecEnv's ControllerCommandActions.
 
     :param env: the VecEnv
-    :param joints: the joints the nets drive; default the six sagittal hip, knee and ankle joints
+    :param joints: the action entries the nets drive, by ``action_names`` (joint names, and in
+        ``control="pd"`` also ``<joint>_offset``); default the six sagittal hip, knee and ankle joints,
+        with their torque offsets when the env has them (the teacher's balance torques go through them)
     """
     if not env.get_attr("append_phase")[0]:
         raise ValueError("env's ControllerCommandActions must have append_phase=True (the nets and Q-state read it)")
     controller = env.get_attr("controller")[0]
     teacher = controller.teacher if isinstance(controller, NetCommandController) else controller
-    joint_names = tuple(env.get_attr("joint_names")[0])
-    chosen = SAGITTAL_LEG_JOINTS if joints is None else tuple(joints)
-    unknown = [j for j in chosen if j not in joint_names]
-    if unknown or len(chosen) == 0:
-        raise ValueError(f"joints has unknown joint names {unknown}; allowed: {list(joint_names)}")
+    action_names = tuple(env.get_attr("action_names")[0])
+    if joints is None:
+        offsets = tuple(f"{j}_offset" for j in SAGITTAL_LEG_JOINTS if f"{j}_offset" in action_names)
+        chosen = (*SAGITTAL_LEG_JOINTS, *offsets)
+    else:
+        chosen = tuple(joints)
+    unknown = [j for j in chosen if j not in action_names]
+    if unknown or len(chosen) == 0 or len(set(chosen)) != len(chosen):
+        bad = unknown or list(chosen)
+        raise ValueError(f"joints has unknown or repeated names {bad}; allowed: {list(action_names)}")
     dt = float(env.get_attr("dt")[0])
     return ScaledEnvSpec(
         teacher=teacher,
         scales=np.array([1.0]),
         joint_names=chosen,
-        joint_index=np.array([joint_names.index(j) for j in chosen], dtype=np.int64),
+        joint_index=np.array([action_names.index(j) for j in chosen], dtype=np.int64),
         coordinated=True,
         cycle_steps=int(getattr(teacher, "cycle_steps", None) or round(1.0 / dt)),
         observation_names=tuple(env.get_attr("observation_names")[0]),
