@@ -3,8 +3,10 @@
 1. Split search time against the number of examples: the sorted-prefix-sum search (n log n)
    beside the brute-force recount (n^2), on 48 dimensions (the humanoid's observation).
 2. ``apply`` time against the tree's depth, for one observation (the per-step case) and a batch.
-3. Training decisions per second on HumanoidWalk-v0 + PostureActions: the env alone (random
-   actions), PartitionTreeQ, and SB3's DQN, with the agent's own cost as a share of the env's.
+3. Training decisions per second on HumanoidWalk-v0 (aid on) + PostureActions: the env alone
+   (random actions), SB3's DQN at its dqn.yml settings (one env), and PartitionTreeQ with 1, 2 and
+   4 envs (SubprocVecEnv beyond one), each as a ratio to DQN; then the agent's own cost per
+   decision apart from the env's.
 
     python benchmarks/tree_speed.py            # all three
     python benchmarks/tree_speed.py --skip-env # 1 and 2 only (no PyBullet)
@@ -13,6 +15,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from collections.abc import Callable
@@ -77,20 +80,18 @@ def bench_apply(n_features: int = 48) -> None:
         print(f"{depth:>6} {tree.n_leaves:>7} {t1 * 1e6:>11.1f} {tb * 1e6:>14.0f} {tb / 1000 * 1e9:>13.0f}")
 
 
-def bench_training(decisions: int) -> None:
-    import gymnasium as gym
-    from stable_baselines3 import DQN
+def bench_training(decisions: int, n_envs_list: tuple[int, ...] = (1, 2, 4)) -> None:
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-    import humanoid_walk_env  # noqa: F401  (registers the env ids)
-    from humanoid_walk_env.wrappers import PostureActions
+    from baselines import sb3
     from tree_agents import PartitionTreeQ
     from tree_agents.tree_q.hyperparams import tree_q_hyperparams
 
-    def make() -> gym.Env:
-        return PostureActions(gym.make("HumanoidWalk-v0", balance_assist=True), decision_interval=5)
-
-    print(f"\n3. training on HumanoidWalk-v0 + PostureActions (decision_interval=5), {decisions} decisions")
-    env = make()
+    print(
+        f"\n3. training on HumanoidWalk-v0 (balance aid on, kp 1500) + PostureActions (decision_interval=5), "
+        f"{decisions} decisions per run; episodes end at the env's limit or a fall"
+    )
+    env = make_posture_env()
     env.reset(seed=0)
     t = time.perf_counter()
     for _ in range(decisions):
@@ -99,24 +100,44 @@ def bench_training(decisions: int) -> None:
             env.reset()
     env_time = (time.perf_counter() - t) / decisions
     env.close()
+    rows: list[tuple[str, float]] = [("env alone (1 env, random actions)", env_time)]
 
-    tree_q = PartitionTreeQ("TreeQPolicy", make(), seed=0, **tree_q_hyperparams("HumanoidWalk-v0"))
-    t = time.perf_counter()
-    tree_q.learn(decisions)
-    tree_time = (time.perf_counter() - t) / decisions
-
-    dqn = DQN("MlpPolicy", make(), seed=0, learning_starts=100, device="cpu")
+    # DQN as its YAML entry (baselines/hyperparams/dqn.yml) trains it: one env, the same actions.
+    dqn = sb3.build_model("dqn", "HumanoidWalk-v0", env=DummyVecEnv([make_posture_env]), seed=0)
     t = time.perf_counter()
     dqn.learn(decisions)
     dqn_time = (time.perf_counter() - t) / decisions
+    rows.append(("SB3 DQN (dqn.yml, 1 env)", dqn_time))
 
-    assert tree_q.table is not None
-    print(f"{'':<16} {'decisions/s':>12} {'ms/decision':>12} {'own cost vs env':>16}")
-    for name, per in (("env alone", env_time), ("PartitionTreeQ", tree_time), ("DQN", dqn_time)):
-        share = "" if name == "env alone" else f"{(per - env_time) / env_time:>15.0%}"
-        print(f"{name:<16} {1 / per:>12.1f} {per * 1e3:>12.2f} {share:>16}")
-    print(f"PartitionTreeQ / DQN speed ratio: {dqn_time / tree_time:.2f}x  (tree: {tree_q.table.n_leaves} leaves)")
-    bench_agent_cost(make, decisions)
+    tree_kwargs = tree_q_hyperparams("HumanoidWalk-v0")
+    leaves = {}
+    for n_envs in n_envs_list:
+        # Several envs step in worker processes at once: the env, not the agent, is the cost.
+        venv = DummyVecEnv([make_posture_env]) if n_envs == 1 else SubprocVecEnv([make_posture_env] * n_envs)
+        tree_q = PartitionTreeQ("TreeQPolicy", venv, seed=0, **tree_kwargs)
+        t = time.perf_counter()
+        tree_q.learn(decisions)
+        per = (time.perf_counter() - t) / decisions
+        rows.append((f"PartitionTreeQ ({n_envs} env{'s' if n_envs > 1 else ''})", per))
+        assert tree_q.table is not None
+        leaves[n_envs] = tree_q.table.n_leaves
+        venv.close()
+
+    print(f"{'':<36} {'decisions/s':>12} {'ms/decision':>12} {'vs DQN':>8}")
+    for name, per in rows:
+        print(f"{name:<36} {1 / per:>12.1f} {per * 1e3:>12.2f} {dqn_time / per:>7.2f}x")
+    print(f"(tree leaves after each run: {leaves}; {os.cpu_count()} CPUs, shared)")
+    bench_agent_cost(make_posture_env, decisions)
+
+
+def make_posture_env() -> object:
+    """HumanoidWalk-v0 with the aid and the posture actions, as tree_q.yml and dqn.yml describe it."""
+    import gymnasium as gym
+
+    import humanoid_walk_env  # noqa: F401  (registers the env ids)
+    from humanoid_walk_env.wrappers import PostureActions
+
+    return PostureActions(gym.make("HumanoidWalk-v0", balance_assist=True), decision_interval=5)
 
 
 def bench_agent_cost(make: Callable[[], object], decisions: int, passes: int = 4) -> None:
@@ -158,11 +179,14 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--skip-env", action="store_true", help="skip the PyBullet training benchmark")
     parser.add_argument("--decisions", type=int, default=1000, help="decisions per agent in part 3")
+    parser.add_argument(
+        "--n-envs", type=int, nargs="+", default=[1, 2, 4], help="PartitionTreeQ's env counts in part 3"
+    )
     args = parser.parse_args(argv)
     bench_split()
     bench_apply()
     if not args.skip_env:
-        bench_training(args.decisions)
+        bench_training(args.decisions, tuple(args.n_envs))
 
 
 if __name__ == "__main__":

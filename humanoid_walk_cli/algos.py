@@ -45,6 +45,8 @@ class AlgoSpec:
     :param learner: True for an SB3 algorithm that trains and saves a zip; False for a fixed policy
     :param build: makes the agent
     :param algo_class: dotted path of the SB3 class that ``load`` reads a zip with (learners only)
+    :param presets: ``module:NAME`` of a mapping preset name -> settings, which ``--hyperparams
+        preset:NAME`` applies over the YAML entry (the other ``--hyperparams`` keys win over it)
     """
 
     name: str
@@ -54,6 +56,26 @@ class AlgoSpec:
     learner: bool
     build: Builder
     algo_class: str | None = None
+    presets: str | None = None
+
+    def with_preset(self, overrides: dict[str, Any]) -> dict[str, Any]:
+        """``overrides`` with a ``preset`` key replaced by the preset's settings (the others win).
+
+        :param overrides: the ``--hyperparams`` values
+        :raises UsageError: an unknown preset, or one for an agent without presets
+        """
+        if "preset" not in overrides:
+            return dict(overrides)
+        rest = {k: v for k, v in overrides.items() if k != "preset"}
+        name = overrides["preset"]
+        known: dict[str, Any] = {}
+        if self.presets is not None:
+            module_name, _, attribute = self.presets.partition(":")
+            known = getattr(importlib.import_module(module_name), attribute)
+        if name not in known:
+            allowed = ", ".join(known) or "none"
+            raise UsageError(f"--hyperparams: preset {name!r} is unknown for {self.name} (allowed: {allowed})")
+        return {**known[name], **rest}
 
     def hyperparams_path(self) -> pathlib.Path | None:
         """The YAML file, or None for an agent without one."""
@@ -137,6 +159,7 @@ ALGOS: dict[str, AlgoSpec] = {
             True,
             _sb3_builder("tree_agents.PartitionTreeQ", "TreeQPolicy"),
             "tree_agents.PartitionTreeQ",
+            presets="tree_agents.tree_q.presets:PRESETS",
         ),
         AlgoSpec(
             "dqn",

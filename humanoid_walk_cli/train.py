@@ -124,7 +124,7 @@ def prepare(config: TrainConfig) -> PreparedRun:
     entry = read_entry(spec.hyperparams_path(), entry_name)
     if config.yaml_entry is not None and not entry:
         raise UsageError(f"--yaml-entry: {spec.name}'s YAML has no entry {config.yaml_entry!r}")
-    run_settings = settings(entry, config.hyperparams)
+    run_settings = settings(entry, spec.with_preset(config.hyperparams))
     run_settings.env_id = config.env_id
     if run_settings.env_wrapper is None:
         run_settings.env_wrapper = spec.default_wrapper

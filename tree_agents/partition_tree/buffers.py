@@ -64,6 +64,32 @@ class ExampleBuffers:
         k = int(self.size[group])
         return self.X[group, :k], self.y[group, :k]
 
+    def get_ordered(self, group: int) -> tuple[np.ndarray, np.ndarray]:
+        """The stored examples of ``group``, oldest first (copies).
+
+        Pass these, not :meth:`get`'s storage order, to :meth:`replace`: once a ring has wrapped,
+        storage order starts mid-history, and ``replace`` takes its input as oldest first.
+
+        :param group: the group id
+        :return: inputs (k, n_features) and targets (k,)
+        """
+        X, y = self.get(group)
+        if len(y) < self.buffer_size or self.next[group] == 0:
+            return X.copy(), y.copy()
+        start = int(self.next[group])  # a full ring: the slot written next holds the oldest
+        return np.roll(X, -start, axis=0), np.roll(y, -start)
+
+    def set_targets(self, group: int, y: np.ndarray) -> None:
+        """Overwrite the targets of ``group``'s examples, in :meth:`get`'s (storage) order.
+
+        :param group: the group id
+        :param y: the new targets, shape (count(group),)
+        """
+        k = self.count(group)
+        if len(y) != k:
+            raise ValueError(f"y must hold {k} targets (the group's examples), got {len(y)}")
+        self.y[group, :k] = y
+
     def count(self, group: int) -> int:
         """How many examples ``group`` holds now.
 
@@ -75,8 +101,9 @@ class ExampleBuffers:
         """Make ``group`` hold exactly the given examples (the newest ``buffer_size`` if more).
 
         :param group: the group id
-        :param X: inputs, shape (k, n_features)
-        :param y: targets, shape (k,)
+        :param X: inputs, shape (k, n_features), oldest first (see :meth:`get_ordered`): the ring
+            goes on overwriting from the first of them
+        :param y: targets, shape (k,), in the same order
         """
         self.reserve(group + 1)
         k = min(len(y), self.buffer_size)

@@ -128,13 +128,14 @@ class PartitionTreeRegressor:
             due = self.rule.due(buffers.count(leaf), int(buffers.fresh[leaf]))
             if not (due and self.rule.may_grow(self.tree_, leaf)):
                 continue
-            X, y = buffers.get(leaf)
             buffers.fresh[leaf] = 0
-            split = self.rule.find(X, y)
+            split = self.rule.find(*buffers.get(leaf))
             if split is None:
                 continue
+            # Oldest first, so each child's ring goes on overwriting its oldest example.
+            X, y = buffers.get_ordered(leaf)
             go_left = X[:, split.feature] < split.threshold
-            X_right, y_right = X[~go_left].copy(), y[~go_left].copy()
+            X_right, y_right = X[~go_left], y[~go_left]
             new = self.tree_.split(leaf, split.feature, split.threshold)
             buffers.replace(leaf, X[go_left], y[go_left])
             buffers.replace(new, X_right, y_right)

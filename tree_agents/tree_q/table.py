@@ -26,6 +26,14 @@ class TreeQTable:
         the examples on their side, and keep those examples (True); or start from ``q_init`` with
         no examples, the old partition's knowledge thrown away (False, the paper's)
     :param q_init: the Q-value of a fresh leaf
+    :param split_prior: with ``inherit_q``, a child's value for an action is the mean target of
+        its n examples on that side shrunk toward the parent's value as toward a prior worth this
+        many examples, ``(n * mean + split_prior * parent) / (n + split_prior)``; and a side with
+        fewer than ``rule.min_samples_leaf`` examples of an action keeps the parent's value. 0 is
+        the plain mean.
+    :param refresh_targets: store each example's return parts (partial return, discount,
+        bootstrap observation) and recompute its target with the current Q before it values a split;
+        without it a target keeps the bootstrap value of the time it was stored
     """
 
     def __init__(
@@ -36,6 +44,8 @@ class TreeQTable:
         buffer_size: int,
         inherit_q: bool = True,
         q_init: float = 0.0,
+        split_prior: float = 0.0,
+        refresh_targets: bool = False,
     ) -> None:
         if n_actions < 1:
             raise ValueError(f"n_actions must be >= 1, got {n_actions}")
@@ -44,13 +54,22 @@ class TreeQTable:
                 f"buffer_size must be >= min_samples_split ({rule.min_samples_split}) or no leaf "
                 f"could ever split, got {buffer_size}"
             )
+        if not np.isfinite(split_prior) or split_prior < 0:
+            raise ValueError(f"split_prior must be a finite number >= 0, got {split_prior}")
         self.n_actions = int(n_actions)
+        self.n_features = int(n_features)
         self.rule = rule
         self.inherit_q = bool(inherit_q)
         self.q_init = float(q_init)
+        self.split_prior = float(split_prior)
+        self.refresh_targets = bool(refresh_targets)
         self.tree = PartitionTree(n_features)
         self.q = np.full((16, self.n_actions), self.q_init, dtype=np.float64)
         self.buffers = ExampleBuffers(n_features, buffer_size, capacity=16 * self.n_actions)
+        # In lockstep with ``buffers``: per example [bootstrap observation, partial return, discount].
+        self.returns = (
+            ExampleBuffers(n_features + 2, buffer_size, capacity=16 * self.n_actions) if self.refresh_targets else None
+        )
         self.n_splits = 0
 
     @property
@@ -84,13 +103,25 @@ class TreeQTable:
         q = self.q_values(obs)
         return q.argmax(axis=1) if rng is None else greedy_actions(q, rng)
 
-    def update(self, obs: np.ndarray, action: int, target: float, alpha: float) -> float:
+    def update(
+        self,
+        obs: np.ndarray,
+        action: int,
+        target: float,
+        alpha: float,
+        partial_return: float = 0.0,
+        discount: float = 0.0,
+        bootstrap_obs: np.ndarray | None = None,
+    ) -> float:
         """One Q-learning step toward ``target`` and one stored example; may split the leaf.
 
         :param obs: one observation, shape (n_features,)
         :param action: the action taken
         :param target: the (n-step) return target
         :param alpha: the learning rate
+        :param partial_return: the target's discounted rewards (kept for ``refresh_targets``)
+        :param discount: the weight of its bootstrap value (0 if none)
+        :param bootstrap_obs: the observation it bootstraps from (None if none)
         :return: the TD error before the update
         """
         leaf = int(self.tree.apply(obs)[0])
@@ -98,14 +129,41 @@ class TreeQTable:
         self.q[leaf, action] += alpha * td_error
         group = leaf * self.n_actions + action
         self.buffers.add(group, obs, target)
+        if self.returns is not None:
+            boot = obs if bootstrap_obs is None else bootstrap_obs
+            self.returns.add(group, np.concatenate([np.asarray(boot).reshape(-1), [partial_return, discount]]), 0.0)
         if self.rule.due(self.buffers.count(group), int(self.buffers.fresh[group])) and self.rule.may_grow(
             self.tree, leaf
         ):
             self.buffers.fresh[group] = 0
+            self._refresh(group)
             split = self.rule.find(*self.buffers.get(group))
             if split is not None:
                 self.split_leaf(leaf, split)
         return float(td_error)
+
+    def update_batch(self, obs: np.ndarray, actions: np.ndarray, targets: np.ndarray, alpha: float) -> np.ndarray:
+        """Q-learning steps for a batch (replayed transitions): no examples stored, no splits.
+
+        :param obs: shape (n, n_features)
+        :param actions: shape (n,)
+        :param targets: shape (n,)
+        :param alpha: the learning rate
+        :return: the TD errors before the update
+        """
+        leaves = self.tree.apply(obs)
+        td = targets - self.q[leaves, actions]
+        # add.at: two rows of the batch in the same (leaf, action) both count.
+        np.add.at(self.q, (leaves, actions), alpha * td)
+        return td
+
+    def _refresh(self, group: int) -> None:
+        """Recompute the group's stored targets with the current Q (``refresh_targets`` only)."""
+        if self.returns is None or self.buffers.count(group) == 0:
+            return
+        parts, _ = self.returns.get(group)
+        boot, partial, discount = parts[:, : self.n_features], parts[:, -2], parts[:, -1]
+        self.buffers.set_targets(group, partial + discount * self.values(boot))
 
     def split_leaf(self, leaf: int, split: Split) -> int:
         """Split ``leaf`` by ``split`` and give its children their starting Q-values and examples.
@@ -120,23 +178,38 @@ class TreeQTable:
         for action in range(self.n_actions):
             g_left, g_right = leaf * self.n_actions + action, new * self.n_actions + action
             if not self.inherit_q:
-                self.buffers.clear(g_left)
+                self._clear(g_left)
                 continue
-            X, y = self.buffers.get(g_left)
+            self._refresh(g_left)
+            # Oldest first, so each child's ring goes on overwriting its oldest example.
+            X, y = self.buffers.get_ordered(g_left)
             go_left = X[:, split.feature] < split.threshold
-            X_r, y_r = X[~go_left].copy(), y[~go_left].copy()
             self.buffers.replace(g_left, X[go_left], y[go_left])
-            self.buffers.replace(g_right, X_r, y_r)
-            # A side's mean target is what Q-learning would have averaged toward there; a side
-            # with no example of this action keeps the parent's value.
-            for child, g in ((leaf, g_left), (new, g_right)):
-                _, y_side = self.buffers.get(g)
-                self.q[child, action] = y_side.mean() if len(y_side) else parent_q[action]
+            self.buffers.replace(g_right, X[~go_left], y[~go_left])
+            if self.returns is not None:
+                parts, zeros = self.returns.get_ordered(g_left)
+                self.returns.replace(g_left, parts[go_left], zeros[go_left])
+                self.returns.replace(g_right, parts[~go_left], zeros[~go_left])
+            for child, side in ((leaf, go_left), (new, ~go_left)):
+                self.q[child, action] = self._child_value(y[side], parent_q[action])
         if not self.inherit_q:
             self.q[leaf] = self.q_init
             self.q[new] = self.q_init
         self.n_splits += 1
         return new
+
+    def _child_value(self, y_side: np.ndarray, parent: float) -> float:
+        """A child's starting value for one action from its side's targets (see ``split_prior``)."""
+        n = len(y_side)
+        # Too few examples say little about the side (one outlier is not a value): keep the parent's.
+        if n == 0 or n < self.rule.min_samples_leaf:
+            return parent
+        return float((y_side.sum() + self.split_prior * parent) / (n + self.split_prior))
+
+    def _clear(self, group: int) -> None:
+        self.buffers.clear(group)
+        if self.returns is not None:
+            self.returns.clear(group)
 
     def export_text(self, feature_names: list[str] | None = None, decimals: int = 3) -> str:
         """The learned states as text, each leaf with its Q-row.
@@ -146,9 +219,19 @@ class TreeQTable:
         """
         return self.tree.export_text(feature_names, self.q[: self.n_leaves], decimals)
 
+    def __setstate__(self, state: dict) -> None:
+        # Tables saved before split_prior / refresh_targets existed: the old behaviour.
+        state.setdefault("split_prior", 0.0)
+        state.setdefault("refresh_targets", False)
+        state.setdefault("returns", None)
+        state.setdefault("n_features", state["tree"].n_features)
+        self.__dict__.update(state)
+
     def _reserve(self, n_leaves: int) -> None:
         if n_leaves > self.q.shape[0]:
             grown = np.full((max(n_leaves, 2 * self.q.shape[0]), self.n_actions), self.q_init)
             grown[: self.q.shape[0]] = self.q
             self.q = grown
         self.buffers.reserve(n_leaves * self.n_actions)
+        if self.returns is not None:
+            self.returns.reserve(n_leaves * self.n_actions)

@@ -15,6 +15,7 @@ from stable_baselines3.common.save_util import load_from_zip_file
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 
 from tree_agents.common import (
+    check_fraction,
     check_int,
     check_q_learning_arguments,
     dump_time_logs,
@@ -25,12 +26,17 @@ from tree_agents.common import (
 from tree_agents.partition_tree.rule import GrowthRule
 from tree_agents.tree_q.nstep import NStepQueues, PendingTarget
 from tree_agents.tree_q.policies import MlpPolicy, TreeQPolicy
+from tree_agents.tree_q.presets import PAPER_SETTINGS
+from tree_agents.tree_q.replay import TransitionReplay
 from tree_agents.tree_q.table import TreeQTable
+from tree_agents.tree_q.traces import EligibilityTraces
 
 SelfPartitionTreeQ = TypeVar("SelfPartitionTreeQ", bound="PartitionTreeQ")
 
 # Written into every saved zip, so ``load`` can tell its own files from any other algorithm's.
 SAVE_FORMAT = "tree_agents.PartitionTreeQ/1"
+# The longest an exploratory action is held (exploration_hold).
+MAX_HOLD = 100
 
 
 class PartitionTreeQ(BaseAlgorithm):
@@ -65,6 +71,20 @@ class PartitionTreeQ(BaseAlgorithm):
     :param inherit_q: children start from the parent's values re-estimated on their side's
         examples, and keep those examples (True); or start from ``q_init`` empty (False, the paper's)
     :param q_init: the Q-value of every fresh state
+    :param split_prior: a child's value for an action is its side's mean target shrunk toward the
+        parent's value as toward a prior worth this many examples (0: the plain mean); a side with
+        fewer than ``min_samples_leaf`` examples of an action keeps the parent's value
+    :param refresh_targets: recompute the buffered targets with the current Q before they value a
+        split (the stored bootstrap values are otherwise those of the time they were stored)
+    :param trace_lambda: Watkins's Q(lambda) over the leaves (0: off; needs ``n_step=1``): each TD
+        error also updates the env's earlier pairs by (gamma lambda)^k, cut after exploration
+    :param replay_size: Dyna-style replay: keep the last ``replay_size`` transitions (0: off) and
+        replay ``replay_updates`` of them through the current tree after every env step
+    :param replay_updates: replayed transitions per env step (with ``replay_size > 0``)
+    :param exploration_hold: temporally extended exploration (Dabney, Ostrovski and Barreto 2021's
+        epsilon-z-greedy): an exploratory action in training is held for a number of steps drawn
+        from a zeta distribution of this exponent (> 1, capped at 100 steps); 0: one step (plain
+        epsilon-greedy). Held random actions travel where one-step dithering cancels out.
     :param stats_window_size: episodes averaged in the ``rollout/`` logs
     :param tensorboard_log: the tensorboard log directory (None: no tensorboard)
     :param policy_kwargs: extra arguments of the policy
@@ -97,6 +117,12 @@ class PartitionTreeQ(BaseAlgorithm):
         split_interval: int = 1,
         inherit_q: bool = True,
         q_init: float = 0.0,
+        split_prior: float = 0.0,
+        refresh_targets: bool = False,
+        trace_lambda: float = 0.0,
+        replay_size: int = 0,
+        replay_updates: int = 4,
+        exploration_hold: float = 0.0,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
         policy_kwargs: dict[str, Any] | None = None,
@@ -144,12 +170,41 @@ class PartitionTreeQ(BaseAlgorithm):
             )
         self.inherit_q = bool(inherit_q)
         self.q_init = float(q_init)
+        if not np.isfinite(split_prior) or split_prior < 0:
+            raise ValueError(f"split_prior must be a finite number >= 0, got {split_prior}")
+        self.split_prior = float(split_prior)
+        self.refresh_targets = bool(refresh_targets)
+        self.trace_lambda = check_fraction("trace_lambda", trace_lambda)
+        if self.trace_lambda > 0 and self.n_step != 1:
+            raise ValueError(
+                f"trace_lambda needs n_step=1 (Q(lambda) is the other way to propagate), got n_step={self.n_step}"
+            )
+        self.replay_size = check_int("replay_size", replay_size, 0)
+        self.replay_updates = check_int("replay_updates", replay_updates, 0)
+        self.replay: TransitionReplay | None = None
+        if exploration_hold != 0 and not (np.isfinite(exploration_hold) and exploration_hold > 1):
+            raise ValueError(f"exploration_hold must be 0 (off) or a zeta exponent > 1, got {exploration_hold}")
+        self.exploration_hold = float(exploration_hold)
         self.exploration_rate = self.exploration_initial_eps
         self.table: TreeQTable | None = None
         self._save_format = SAVE_FORMAT
-        self._td_errors: list[float] = []
+        # The mean |TD error| since the last log dump, as a sum and a count: bounded however
+        # long a run goes without dumping (log_interval=None).
+        self._td_error_sum, self._td_error_count = 0.0, 0
         if _init_setup_model:
             self._setup_model()
+
+    @classmethod
+    def paper(
+        cls: type[SelfPartitionTreeQ], policy: str | type[TreeQPolicy], env: GymEnv | str | None, **kwargs: Any
+    ) -> SelfPartitionTreeQ:
+        """The paper's agent: ``PAPER_SETTINGS`` (see ``tree_agents.tree_q.presets``), then ``kwargs``.
+
+        :param policy: as for the constructor
+        :param env: as for the constructor
+        :param kwargs: any other constructor argument (they win over the preset's)
+        """
+        return cls(policy, env, **{**PAPER_SETTINGS, **kwargs})
 
     # ----------------------------------------------------------------- setup
     def _check_spaces(self) -> None:
@@ -173,7 +228,16 @@ class PartitionTreeQ(BaseAlgorithm):
         n_actions = int(self.action_space.n)  # type: ignore[attr-defined]
         # On load, the saved attributes are restored before this runs: keep the saved table.
         if self.table is None:
-            self.table = TreeQTable(n_features, n_actions, self.rule, self.buffer_size, self.inherit_q, self.q_init)
+            self.table = TreeQTable(
+                n_features,
+                n_actions,
+                self.rule,
+                self.buffer_size,
+                self.inherit_q,
+                self.q_init,
+                split_prior=self.split_prior,
+                refresh_targets=self.refresh_targets,
+            )
         elif (self.table.tree.n_features, self.table.n_actions) != (n_features, n_actions):
             raise ValueError(
                 f"env: the saved table is for {self.table.tree.n_features} observation dimensions and "
@@ -186,15 +250,42 @@ class PartitionTreeQ(BaseAlgorithm):
             self.exploration_initial_eps, self.exploration_final_eps, self.exploration_fraction
         )
         self._rng = np.random.default_rng(self.seed)
-        self._nstep = NStepQueues(self.n_envs, self.n_step, self.gamma)
+        if self.replay_size > 0 and self.replay is None:
+            self.replay = TransitionReplay(n_features, self.replay_size)
+        # The in-flight state of the envs' episodes; saved with the model, and restarted by a
+        # ``learn`` that resets the envs.
+        if getattr(self, "_nstep", None) is None or len(self._nstep) != self.n_envs:
+            self._nstep = NStepQueues(self.n_envs, self.n_step, self.gamma)
+        if getattr(self, "_traces", None) is None or len(self._traces) != self.n_envs:
+            self._traces = EligibilityTraces(self.n_envs, self.gamma, self.trace_lambda) if self.trace_lambda else None
 
     def _excluded_save_params(self) -> list[str]:
-        # The queues hold transitions of episodes in flight; a loaded model starts new ones.
-        return [*super()._excluded_save_params(), "_nstep", "_td_errors"]
+        return [*super()._excluded_save_params(), "_td_error_sum", "_td_error_count"]
 
     # -------------------------------------------------------------- acting
     def _flat(self, obs: np.ndarray) -> np.ndarray:
         return np.asarray(obs).reshape(len(obs), -1)
+
+    def _explore_in_training(self, obs: np.ndarray) -> np.ndarray:
+        """The training actions: epsilon-greedy, or with ``exploration_hold`` its held variant."""
+        if not self.exploration_hold:
+            return self._explore(obs)
+        assert self.table is not None
+        n = len(obs)
+        if getattr(self, "_hold_left", None) is None or len(self._hold_left) != n:
+            self._hold_left = np.zeros(n, dtype=np.int64)
+            self._hold_action = np.zeros(n, dtype=np.int64)
+        actions = epsilon_greedy_actions(self.table.q_values(obs), 0.0, self._rng)
+        holding = self._hold_left > 0
+        start = ~holding & (self._rng.random(n) < self.exploration_rate)
+        if start.any():
+            k = int(start.sum())
+            self._hold_action[start] = self._rng.integers(self.action_space.n, size=k)  # type: ignore[attr-defined]
+            self._hold_left[start] = np.minimum(self._rng.zipf(self.exploration_hold, size=k), MAX_HOLD)
+        explore = self._hold_left > 0
+        actions[explore] = self._hold_action[explore]
+        self._hold_left[explore] -= 1
+        return actions
 
     def _explore(self, obs: np.ndarray) -> np.ndarray:
         """Epsilon-greedy actions for a batch, greedy ties broken at random."""
@@ -233,26 +324,64 @@ class PartitionTreeQ(BaseAlgorithm):
         infos: list[dict[str, Any]],
     ) -> None:
         assert self.table is not None
-        pending: list[PendingTarget] = []
+        # Each env's transition goes into that env's own n-step queue.
+        pending: list[tuple[int, PendingTarget]] = []
         for i in range(len(actions)):
             truncated = bool(dones[i] and infos[i].get("TimeLimit.truncated", False))
             final = infos[i].get("terminal_observation") if dones[i] else None
             if final is not None:
                 final = np.asarray(final).reshape(-1)
-            pending += self._nstep.push(
+            for p in self._nstep.push(
                 i, obs[i], int(actions[i]), float(rewards[i]), new_obs[i], bool(dones[i]), truncated, final
-            )
-        if not pending:
-            return
-        # One batched tree descent for all bootstrap values of this step.
-        boot = [p for p in pending if p.bootstrap_obs is not None]
-        values = self.table.values(np.stack([p.bootstrap_obs for p in boot])) if boot else np.zeros(0)
-        boot_value = {id(p): v for p, v in zip(boot, values)}
+            ):
+                pending.append((i, p))
         alpha = float(self.lr_schedule(self._current_progress_remaining))
-        for p in pending:
-            target = p.partial_return + p.discount * boot_value.get(id(p), 0.0)
-            self._td_errors.append(abs(self.table.update(p.obs, p.action, target, alpha)))
-        self._n_updates += len(pending)
+        if pending:
+            # One batched tree descent for all bootstrap values of this step.
+            boot = [p for _, p in pending if p.bootstrap_obs is not None]
+            values = self.table.values(np.stack([p.bootstrap_obs for p in boot])) if boot else np.zeros(0)
+            boot_value = {id(p): v for p, v in zip(boot, values)}
+            greedy = self._greedy_mask(obs, actions) if self._traces is not None else None
+            for env, p in pending:
+                target = p.partial_return + p.discount * boot_value.get(id(p), 0.0)
+                td = self.table.update(p.obs, p.action, target, alpha, p.partial_return, p.discount, p.bootstrap_obs)
+                if self._traces is not None:
+                    assert greedy is not None
+                    self._credit_trace(env, p, td, alpha, bool(greedy[env]))
+                if self.replay is not None:
+                    self.replay.add(p.obs, p.action, p.partial_return, p.discount, p.bootstrap_obs)
+                self._td_error_sum += abs(td)
+                self._td_error_count += 1
+            self._n_updates += len(pending)
+        if self._traces is not None:
+            for i in np.flatnonzero(dones):
+                self._traces.clear(int(i))
+        if self.replay is not None and len(self.replay) > 0 and self.replay_updates > 0:
+            self._replay(alpha, self.replay_updates * len(actions))
+
+    def _greedy_mask(self, obs: np.ndarray, actions: np.ndarray) -> np.ndarray:
+        """Whether each env's action was greedy under the Q-values it was chosen from."""
+        assert self.table is not None
+        q = self.table.q_values(obs)
+        return q[np.arange(len(actions)), actions] >= q.max(axis=1)
+
+    def _credit_trace(self, env: int, p: PendingTarget, td: float, alpha: float, greedy: bool) -> None:
+        """Watkins's Q(lambda): the env's earlier pairs share this TD error by (gamma lambda)^k."""
+        assert self._traces is not None and self.table is not None
+        if not greedy:
+            self._traces.clear(env)
+        trace_obs, trace_actions, weights = self._traces.pairs(env)
+        if len(trace_actions):
+            leaves = self.table.tree.apply(trace_obs)
+            np.add.at(self.table.q, (leaves, trace_actions), alpha * td * weights)
+        self._traces.push(env, p.obs, p.action)
+
+    def _replay(self, alpha: float, n: int) -> None:
+        """Dyna-style: ``n`` stored transitions updated again, targets from the current tree."""
+        assert self.replay is not None and self.table is not None
+        obs, actions, partial, discount, boot = self.replay.sample(n, self._rng)
+        targets = partial + discount * self.table.values(boot)
+        self.table.update_batch(obs, actions, targets, alpha)
 
     def learn(
         self: SelfPartitionTreeQ,
@@ -280,13 +409,15 @@ class PartitionTreeQ(BaseAlgorithm):
         assert self.env is not None and self._last_obs is not None
         if fresh_start or len(self._nstep) != self.env.num_envs:
             self._nstep = NStepQueues(self.env.num_envs, self.n_step, self.gamma)
+            if self.trace_lambda:
+                self._traces = EligibilityTraces(self.env.num_envs, self.gamma, self.trace_lambda)
         callback.on_training_start(locals(), globals())
         callback.on_rollout_start()
         while self.num_timesteps < total_timesteps:
             self._update_current_progress_remaining(self.num_timesteps, total_timesteps)
             self.exploration_rate = self.exploration_schedule(self._current_progress_remaining)
             obs = self._flat(self._last_obs)  # type: ignore[arg-type]
-            actions = self._explore(obs)
+            actions = self._explore_in_training(obs)
             new_obs, rewards, dones, infos = self.env.step(actions)
             self.num_timesteps += self.env.num_envs
             callback.update_locals(locals())
@@ -296,6 +427,8 @@ class PartitionTreeQ(BaseAlgorithm):
             self._learn_from_step(obs, actions, rewards, self._flat(new_obs), dones, infos)
             self._last_obs = new_obs
             self._last_episode_starts = dones
+            if self.exploration_hold and dones.any():
+                self._hold_left[dones] = 0  # a held action does not carry into the next episode
             for _ in range(int(np.sum(dones))):
                 self._episode_num += 1
                 if log_interval is not None and self._episode_num % log_interval == 0:
@@ -314,9 +447,9 @@ class PartitionTreeQ(BaseAlgorithm):
         self.logger.record("train/epsilon", self.exploration_rate)
         self.logger.record("train/learning_rate", float(self.lr_schedule(self._current_progress_remaining)))
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
-        if self._td_errors:
-            self.logger.record("train/td_error", float(np.mean(self._td_errors)))
-            self._td_errors = []
+        if self._td_error_count:
+            self.logger.record("train/td_error", self._td_error_sum / self._td_error_count)
+            self._td_error_sum, self._td_error_count = 0.0, 0
         dump_time_logs(self)
 
     # ------------------------------------------------------- introspection
