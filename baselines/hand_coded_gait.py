@@ -151,7 +151,9 @@ class HandCodedGait:
         if own:
             # SB3's stateful convention hands the counter back in ``state``; a plain loop does not,
             # and a counter stuck at 0 would hold the first key frame and stand still.
-            if episode_start is None and not self._warned_stateless:
+            fresh = self._own_counter is None or self._own_counter.shape != (n,)
+            # Warn at the second stateless call: the first may open a stateful loop (state handed back later).
+            if episode_start is None and not fresh and not self._warned_stateless:
                 warnings.warn(
                     "HandCodedGait.predict() got no state: it advances its own cycle counter, one control "
                     "step per call; call gait.reset() when the episode restarts, or pass the returned state "
@@ -159,7 +161,6 @@ class HandCodedGait:
                     stacklevel=2,
                 )
                 self._warned_stateless = True
-            fresh = self._own_counter is None or self._own_counter.shape != (n,)
             counter = np.zeros(n, dtype=np.int64) if fresh else self._own_counter.copy()
         else:
             counter = np.array(state, dtype=np.int64).reshape(n)
