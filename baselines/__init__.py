@@ -2,7 +2,8 @@
 Stable-Baselines3's DQN and PPO built from one place."""
 
 from baselines import sb3
+from baselines.balanced_gait import BalancedGait, BalancedGaitGains
 from baselines.hand_coded_gait import BalanceGains, HandCodedGait
 from baselines.random_agent import RandomAgent
 
-__all__ = ["BalanceGains", "HandCodedGait", "RandomAgent", "sb3"]
+__all__ = ["BalanceGains", "BalancedGait", "BalancedGaitGains", "HandCodedGait", "RandomAgent", "sb3"]

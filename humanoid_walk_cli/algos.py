@@ -47,6 +47,7 @@ class AlgoSpec:
     :param algo_class: dotted path of the SB3 class that ``load`` reads a zip with (learners only)
     :param presets: ``module:NAME`` of a mapping preset name -> settings, which ``--hyperparams
         preset:NAME`` applies over the YAML entry (the other ``--hyperparams`` keys win over it)
+    :param env_ids: the env ids it can act in (None: every one); ``compare`` skips the others
     """
 
     name: str
@@ -57,6 +58,7 @@ class AlgoSpec:
     build: Builder
     algo_class: str | None = None
     presets: str | None = None
+    env_ids: tuple[str, ...] | None = None
 
     def with_preset(self, overrides: dict[str, Any]) -> dict[str, Any]:
         """``overrides`` with a ``preset`` key replaced by the preset's settings (the others win).
@@ -76,6 +78,11 @@ class AlgoSpec:
             allowed = ", ".join(known) or "none"
             raise UsageError(f"--hyperparams: preset {name!r} is unknown for {self.name} (allowed: {allowed})")
         return {**known[name], **rest}
+
+    def supports(self, env_id: str) -> bool:
+        """:param env_id: a registered id
+        :return: whether this agent can act in it"""
+        return self.env_ids is None or env_id in self.env_ids
 
     def hyperparams_path(self) -> pathlib.Path | None:
         """The YAML file, or None for an agent without one."""
@@ -107,6 +114,17 @@ def _hand_coded(venv: VecEnv, settings: RunSettings, seed: int | None, tb: str |
     from baselines import HandCodedGait
 
     return HandCodedGait(venv, **settings.algo_kwargs)
+
+
+def _balanced_gait(venv: VecEnv, settings: RunSettings, seed: int | None, tb: str | None) -> Agent:
+    from baselines import BalancedGait, BalancedGaitGains
+
+    kwargs = dict(settings.algo_kwargs)
+    gains = kwargs.pop("gains", None)
+    try:
+        return BalancedGait(venv, gains=BalancedGaitGains(**gains) if gains else None, **kwargs)
+    except (TypeError, ValueError) as error:
+        raise UsageError(f"--hyperparams: balanced-gait rejects {settings.algo_kwargs}: {error}") from error
 
 
 def _sb3_builder(class_path: str, default_policy: str, extra: dict[str, Any] | None = None) -> Builder:
@@ -151,6 +169,15 @@ ALGOS: dict[str, AlgoSpec] = {
     for spec in (
         AlgoSpec("random", "random", None, None, False, _random),
         AlgoSpec("hand-coded", "hand-coded gait", None, None, False, _hand_coded),
+        AlgoSpec(
+            "balanced-gait",
+            "balanced gait (SIMBICON-style, no aid)",
+            ("baselines", "balanced_gait.yml"),
+            None,
+            False,
+            _balanced_gait,
+            env_ids=("HumanoidWalk-v1", "HumanoidWalkSlippery-v1"),  # it needs v1's hip yaw and control="pd"
+        ),
         AlgoSpec(
             "tree-q",
             "tree Q (PartitionTreeQ)",

@@ -112,6 +112,8 @@ def prepare(config: TrainConfig) -> PreparedRun:
     """
     spec = get_algo(config.algo)
     check_env_id(config.env_id)
+    if not spec.supports(config.env_id):
+        raise UsageError(f"--env: {spec.name} acts only in {', '.join(spec.env_ids)}, got {config.env_id!r}")
     for name in ("n_timesteps", "control_steps"):
         value = getattr(config, name)
         if value is not None and value < 1:

@@ -320,6 +320,8 @@ class HumanoidWalkEnv(gym.Env):
         self._joint_mid = 0.5 * (self.joint_upper + self.joint_lower)
         self._joint_half = 0.5 * (self.joint_upper - self.joint_lower)
         self.total_mass = self.body.total_mass
+        #: Torque limit per joint in action order (N*m): torque actions and pd offsets are fractions of it.
+        self.torque_limits = self.body.torque_limits.copy()
         self.dt = self._sim.dt
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self.dt)}
 

@@ -46,16 +46,21 @@ def test_tiny_compare_writes_every_file_with_every_agent(tmp_path: pathlib.Path)
         assert (out / name).stat().st_size > 0, name
     with (out / "results.csv").open() as stream:
         rows = list(csv.DictReader(stream))
-    assert {(r["env_id"], r["algo"]) for r in rows} == {(e, a) for e in ENVS for a in ALGOS}
+    # Every agent that acts in the env (balanced-gait needs v1's body: it is left out on v0's grounds).
+    pairs = {(e, a) for e in ENVS for a, spec in ALGOS.items() if spec.supports(e)}
+    assert {(r["env_id"], r["algo"]) for r in rows} == pairs
     # Every agent's gait has its biomechanical word (n/a when the evaluation was too short for a stride).
     assert all(r["eval_gait"] in ("walk", "run", "hop", "skip", "n/a") for r in rows), [r["eval_gait"] for r in rows]
     markdown = (out / "results.md").read_text()
     for spec in ALGOS.values():
-        assert f"| {spec.label} |" in markdown
+        if any(spec.supports(e) for e in ENVS):
+            assert f"| {spec.label} |" in markdown
     assert markdown.count("(reference)* | walk |") == len(ENVS)
     for env_id in ENVS:
         tb_runs = {p.name for p in (out / "tb" / env_id).iterdir()}
         for algo, spec in ALGOS.items():
+            if not spec.supports(env_id):
+                continue
             run_dir = out / "logs" / algo / f"{env_id}_1"
             summary = json.loads((run_dir / "summary.json").read_text())
             assert summary["control_steps"] >= 240 and not summary["interrupted"]

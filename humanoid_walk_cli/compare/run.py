@@ -93,8 +93,11 @@ def runs_of(config: CompareConfig) -> list[PreparedRun]:
         )
         for env_id in config.envs
         for algo in config.algos
+        if get_algo(algo).supports(env_id)  # e.g. balanced-gait acts only in the v1 envs
         for seed in range(config.seeds)
     ]
+    if not runs:
+        raise UsageError(f"--algos/--envs: none of {list(config.algos)} acts in {list(config.envs)}")
     return sorted(runs, key=lambda r: not r.spec.learner)
 
 

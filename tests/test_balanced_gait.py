@@ -1,0 +1,93 @@
+"""BalancedGait on real PyBullet: it walks HumanoidWalk-v1 with no aid, in a plain loop and through SB3's
+state convention; bad settings and commands raise naming themselves."""
+
+from __future__ import annotations
+
+import pathlib
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import yaml
+from stable_baselines3.common.env_util import make_vec_env
+
+import humanoid_walk_env  # noqa: F401  (registers the ids)
+from baselines import BalancedGait, BalancedGaitGains
+
+
+def test_walks_five_metres_with_no_aid_on_v1():
+    env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())
+    assert not env.unwrapped.balance_assist
+    gait = BalancedGait(env)
+    obs, info = env.reset(seed=0)
+    state, start = None, np.array([True])
+    for _ in range(480):  # 8 s of simulated time
+        action, state = gait.predict(obs, state, episode_start=start)
+        start = np.array([False])
+        obs, _, terminated, truncated, info = env.step(action)
+        assert not terminated, f"fell at x = {info['x_position']:.2f} m"
+    assert info["x_position"] >= 5.0
+    assert abs(info["y_position"]) < 1.0
+    env.close()
+
+
+def test_plain_loop_and_vec_env_batch_give_the_same_actions():
+    env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())
+    gait = BalancedGait(env)
+    obs, _ = env.reset(seed=1)
+    gait.reset()
+    plain = []
+    with pytest.warns(UserWarning, match="reset"):
+        for _ in range(40):
+            action, _ = gait.predict(obs)
+            plain.append(action)
+            obs, *_ = env.step(action)
+    venv = make_vec_env("HumanoidWalk-v1", n_envs=2, env_kwargs=BalancedGait.env_kwargs(), seed=1)
+    batch_gait = BalancedGait(venv)
+    obs = venv.reset()
+    state, start = None, np.ones(2, dtype=bool)
+    for _ in range(40):
+        actions, state = batch_gait.predict(obs, state, episode_start=start)
+        assert actions.shape == (2, 34) and state.shape == (2, 4)
+        start = np.zeros(2, dtype=bool)
+        obs, *_ = venv.step(actions)
+    assert np.all(np.isfinite(plain)) and np.all(np.abs(plain) <= 1.0)
+    env.close()
+    venv.close()
+
+
+def test_yaml_env_kwargs_are_the_controllers():
+    path = pathlib.Path(__file__).parent.parent / "baselines" / "hyperparams" / "balanced_gait.yml"
+    entries = yaml.safe_load(path.read_text())
+    for env_id in ("HumanoidWalk-v1", "HumanoidWalkSlippery-v1"):
+        assert entries[env_id]["env_kwargs"] == BalancedGait.env_kwargs()
+
+
+def test_needs_pd_control_and_the_v1_body():
+    with pytest.raises(ValueError, match="control='pd'"):
+        BalancedGait(gym.make("HumanoidWalk-v1"))
+    with pytest.raises(ValueError, match="humanoid17_v1"):
+        BalancedGait(gym.make("HumanoidWalk-v0", control="pd"))
+
+
+@pytest.mark.parametrize(
+    "field, value",
+    [("swing_seconds", 0.0), ("c_d", float("nan")), ("swing_comp", 2.0), ("kp", {"hip": -1.0}), ("lean", True)],
+)
+def test_bad_gains_raise_naming_the_field(field, value):
+    with pytest.raises(ValueError, match=field):
+        BalancedGaitGains(**{field: value})
+
+
+def test_commands_steer_it_and_bad_ones_raise():
+    gait = BalancedGait(gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs()), target_speed=0.8)
+    assert gait.target_speed == 0.8
+    gait.set_command({"target_speed": 1.2, "heading": 0.1, "step_offset": -0.05})
+    assert (gait.target_speed, gait.heading, gait.step_offset) == (1.2, 0.1, -0.05)
+    for bad, name in (
+        ({"target_speed": 0.0}, "target_speed"),
+        ({"speed": 1.0}, "speed"),
+        ({"step_offset": 1.0}, "step_offset"),
+    ):
+        with pytest.raises(ValueError, match=name):
+            gait.set_command(bad)
