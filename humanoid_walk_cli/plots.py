@@ -1,5 +1,7 @@
-"""``forward_velocity.png``: forward velocity against simulated time, one curve per agent (mean and 95%
-interval over seeds), one panel per ground: the paper's Figures 3 and 4 side by side."""
+"""``forward_velocity.png``: forward velocity against simulated time, one curve per agent (the IQM over
+seeds, its 95% bootstrap band and every seed's curve drawn thin under it), one panel per ground: the
+paper's Figures 3 and 4 side by side. The paper's plateaus are in its own "units/s", not m/s, so they
+are not drawn on this m/s axis (the results page compares them in words)."""
 
 from __future__ import annotations
 
@@ -13,18 +15,17 @@ matplotlib.use("Agg")  # headless: compare runs on servers and in CI
 import matplotlib.pyplot as plt
 import numpy as np
 
-from humanoid_walk_cli.stats import mean_ci
+from humanoid_walk_cli.stats import bootstrap_ci
 
-#: The paper's tree-agent plateaus (units/s) per ground, drawn for reference (section 5.2).
-PAPER_TREE_PLATEAU = {"HumanoidWalk-v0": 1.26, "HumanoidWalkSlippery-v0": 1.24}
 PAPER_FIGURE = {"HumanoidWalk-v0": "Figure 3, high friction", "HumanoidWalkSlippery-v0": "Figure 4, low friction"}
 
 #: One curve: per seed, the interval times (s) and velocities (m/s).
 SeedCurves = Sequence[tuple[Sequence[float], Sequence[float]]]
 
 
-def seed_band(curves: SeedCurves) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Time, mean and 95% half-width over seeds, cut to the shortest seed's curve.
+def seed_band(curves: SeedCurves) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Time, IQM, the 95% bootstrap band's lower and upper edge, and the seeds' curves (seeds x
+    intervals), cut to the shortest seed's curve.
 
     All seeds of an agent share the interval length, so the k-th intervals line up; their times can
     differ by an action repeat's overshoot, hence the mean time.
@@ -34,8 +35,8 @@ def seed_band(curves: SeedCurves) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     length = min(len(v) for _, v in curves)
     times = np.array([np.asarray(t[:length], dtype=np.float64) for t, _ in curves])
     velocities = np.array([np.asarray(v[:length], dtype=np.float64) for _, v in curves])
-    mean, half = mean_ci(velocities, axis=0)
-    return times.mean(axis=0), mean, half
+    point, low, high = bootstrap_ci(velocities)
+    return times.mean(axis=0), point, low, high, velocities
 
 
 def plot_forward_velocity(
@@ -52,35 +53,29 @@ def plot_forward_velocity(
     """
     envs = list(curves)
     fig, axes = plt.subplots(1, len(envs), figsize=(6.5 * len(envs), 4.6), sharey=True, squeeze=False)
-    means: list[float] = [0.0, *(PAPER_TREE_PLATEAU.get(e, 0.0) for e in envs)]
+    means: list[float] = [0.0]
     for ax, env_id in zip(axes[0], envs):
         for label, seeds in curves[env_id].items():
             if not seeds or min(len(v) for _, v in seeds) == 0:
                 continue
-            t, mean, half = seed_band(seeds)
-            means += [float(np.nanmin(mean)), float(np.nanmax(mean))]
-            (line,) = ax.plot(t, mean, label=f"{label} ({len(seeds)} seeds)", linewidth=1.6)
+            t, point, low, high, per_seed = seed_band(seeds)
+            means += [float(np.nanmin(per_seed)), float(np.nanmax(per_seed))]
+            (line,) = ax.plot(t, point, label=f"{label} ({len(seeds)} seeds)", linewidth=1.8)
             if len(seeds) > 1:
-                ax.fill_between(t, mean - half, mean + half, color=line.get_color(), alpha=0.12, linewidth=0)
-        if env_id in PAPER_TREE_PLATEAU:
-            ax.axhline(
-                PAPER_TREE_PLATEAU[env_id],
-                color="grey",
-                linestyle="--",
-                linewidth=1,
-                label="the paper's tree-agent plateau (1.26 units/s high friction, 1.24 low)",
-            )
+                for curve in per_seed:
+                    ax.plot(t, curve, color=line.get_color(), linewidth=0.6, alpha=0.45)
+                ax.fill_between(t, low, high, color=line.get_color(), alpha=0.12, linewidth=0)
         ax.axhline(0.0, color="black", linewidth=0.5)
         ax.set_title(f"{env_id} ({PAPER_FIGURE.get(env_id, 'this project')})")
         ax.set_xlabel("simulated time per env (s)")
         ax.grid(alpha=0.3)
     axes[0][0].set_ylabel("forward velocity per interval (m/s)")
-    # The axes follow the mean curves: with 2-3 seeds the t-intervals can be far wider, and would
-    # squash every curve into a flat line; they are clipped at the frame instead.
+    # The bootstrap band lies within the seeds' curves: a frame around every seed holds it all.
     finite = [m for m in means if np.isfinite(m)]
     axes[0][0].set_ylim(min(finite) - 0.4, max(finite) + 0.4)
     fig.suptitle(
-        "Forward velocity while learning: mean and 95% interval over seeds" + (f"\n{subtitle}" if subtitle else ""),
+        "Forward velocity while learning: IQM over seeds (thick), each seed (thin), 95% bootstrap band"
+        + (f"\n{subtitle}" if subtitle else ""),
         fontsize=10,
     )
     # One legend under the panels (every panel has the same agents), so that no curve is hidden.

@@ -1,4 +1,4 @@
-"""``results.csv`` and ``results.md``: per ground and agent, the mean and 95% interval over seeds of the
+"""``results.csv`` and ``results.md``: per ground and agent, the IQM over seeds and its 95% bootstrap interval of the
 final interval's velocity, the evaluation's velocity, distance, falls and cost of transport, and the
 budget and wall time of training; and each agent's gait (``gait_results``) beside typical adult walking."""
 
@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from humanoid_walk_cli.gait_results import GAIT_COLUMNS, gait_heading, gait_word, legend, reference_row
 from humanoid_walk_cli.records import RunSummary
-from humanoid_walk_cli.stats import mean_ci
+from humanoid_walk_cli.stats import INTERVAL_NOTE, bootstrap_ci
 
 _NAN = math.nan
 
@@ -21,7 +21,7 @@ _NAN = math.nan
 class Column:
     """One measured quantity: one place for its CSV name, its markdown heading and how a run gives it.
 
-    :param key: the CSV column stem (``<key>_mean``, ``<key>_ci95``)
+    :param key: the CSV column stem (``<key>_iqm``, ``<key>_ci_low``, ``<key>_ci_high``)
     :param heading: the markdown heading
     :param digits: decimals in the markdown
     """
@@ -83,7 +83,7 @@ class Row:
     :param label: the agent's display name
     :param seeds: number of runs
     :param interrupted: runs stopped early
-    :param stats: per column key (``COLUMNS`` and ``GAIT_COLUMNS``), (mean, 95% half-width)
+    :param stats: per column key (``COLUMNS`` and ``GAIT_COLUMNS``), (IQM, 95% bootstrap low, high) over seeds
     :param gait: the evaluation's biomechanical gait word over the seeds (``gait_results.gait_word``)
     """
 
@@ -92,7 +92,7 @@ class Row:
     label: str
     seeds: int
     interrupted: int
-    stats: dict[str, tuple[float, float]]
+    stats: dict[str, tuple[float, float, float]]
     gait: str = "n/a"
 
 
@@ -109,8 +109,8 @@ def rows(runs: Sequence[RunSummary], labels: dict[str, str]) -> list[Row]:
     for (env_id, algo), group in groups.items():
         stats = {}
         for column in (*COLUMNS, *GAIT_COLUMNS):
-            mean, half = mean_ci([column.value(r) for r in group])
-            stats[column.key] = (float(mean), float(half))
+            point, low, high = bootstrap_ci([column.value(r) for r in group])
+            stats[column.key] = (float(point), float(low), float(high))
         interrupted = sum(r.interrupted for r in group)
         out.append(Row(env_id, algo, labels.get(algo, algo), len(group), interrupted, stats, gait_word(group)))
     return out
@@ -122,7 +122,7 @@ def write_csv(table: Sequence[Row], path: pathlib.Path) -> pathlib.Path:
     with path.open("w", newline="") as stream:
         writer = csv.writer(stream)
         columns = (*COLUMNS, *GAIT_COLUMNS)
-        stems = [f"{c.key}_{s}" for c in columns for s in ("mean", "ci95")]
+        stems = [f"{c.key}_{s}" for c in columns for s in ("iqm", "ci_low", "ci_high")]
         writer.writerow(["env_id", "algo", "seeds", "interrupted", "eval_gait", *stems])
         for row in table:
             values = [v for c in columns for v in row.stats[c.key]]
@@ -131,12 +131,12 @@ def write_csv(table: Sequence[Row], path: pathlib.Path) -> pathlib.Path:
     return path
 
 
-def _cell(mean: float, half: float, digits: int) -> str:
-    if math.isnan(mean):
+def _cell(point: float, low: float, high: float, digits: int) -> str:
+    if math.isnan(point):
         return "n/a"
-    if math.isnan(half):
-        return f"{mean:.{digits}f}"
-    return f"{mean:.{digits}f} ± {half:.{digits}f}"
+    if math.isnan(low):
+        return f"{point:.{digits}f}"
+    return f"{point:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
 
 
 def markdown(table: Sequence[Row], header: str = "") -> str:
@@ -160,7 +160,7 @@ def markdown(table: Sequence[Row], header: str = "") -> str:
             cells = [_cell(*row.stats[c.key], c.digits) for c in GAIT_COLUMNS]
             lines.append(f"| {row.label} | {row.gait} | " + " | ".join(cells) + " |")
         lines += ["", legend(), ""]
-    lines.append("Each cell: mean ± half-width of the 95% interval over seeds (Student's t); one seed: no interval.")
+    lines.append(f"Each cell: {INTERVAL_NOTE}.")
     return "\n".join(lines) + "\n"
 
 

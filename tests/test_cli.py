@@ -16,7 +16,6 @@ import pytest
 
 from humanoid_walk_cli.algos import ALGOS
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
-from humanoid_walk_cli.stats import mean_ci
 
 CLI = str(pathlib.Path(sys.executable).parent / "humanoid-walk")
 ENVS = ("HumanoidWalk-v0", "HumanoidWalkSlippery-v0")
@@ -197,14 +196,6 @@ def test_key_values_parse_yaml_scalars_and_reject_malformed_items() -> None:
     for bad in ("friction", "friction:", ":0.1"):
         with pytest.raises(UsageError, match="--x"):
             parse_key_values([bad], "--x")
-
-
-def test_mean_ci_matches_students_t_by_hand() -> None:
-    mean, half = mean_ci([1.0, 2.0, 3.0])
-    # sd 1, n 3: t(0.975, 2) * 1 / sqrt(3) = 4.303 / 1.732
-    assert mean == pytest.approx(2.0) and half == pytest.approx(4.303 / 3**0.5, rel=1e-4)
-    _, single = mean_ci([5.0])
-    assert single != single  # NaN: one seed has no interval
 
 
 def test_subpackages_keep_their_public_names():
