@@ -234,13 +234,18 @@ def main() -> None:
     print(f"control steps/s, best of {args.repeats} runs of {args.steps} steps (frame skip 4, 240 Hz)")
     for control in ("position", "torque"):
         # Interleaved rounds, best of each: a load that comes and goes hits all three alike.
-        bare = plain = aided = 0.0
+        # "one call": physics_rate_contacts=False, the bare loop's stepping (one stepSimulation per control
+        # step, contacts read once); the default counts the foot contacts after every physics step.
+        bare = plain = one_call = aided = 0.0
         for _ in range(args.repeats):
             bare = max(bare, bare_loop_rate(control, args.steps))
             plain = max(plain, env_rate(gym.make("HumanoidWalk-v0", control=control).unwrapped, args.steps))
+            fast_env = gym.make("HumanoidWalk-v0", control=control, physics_rate_contacts=False).unwrapped
+            one_call = max(one_call, env_rate(fast_env, args.steps))
             aided_env = gym.make("HumanoidWalk-v0", control=control, balance_assist=True).unwrapped
             aided = max(aided, env_rate(aided_env, args.steps))
         print(f"{control:9s} bare loop {bare:7.0f} | env {plain:7.0f} ({plain / bare:.2f} of bare)"
+              f" | env, one call {one_call:7.0f} ({one_call / bare:.2f})"
               f" | env + balance aid {aided:7.0f} ({aided / bare:.2f})")  # fmt: skip
     # control="pd" on v1 (zero action: mid-range targets, no offsets), against its own bare loop.
     bare = pd = pd_aided = 0.0
