@@ -87,21 +87,21 @@ def _contacts(step: int, events: list[FootEvent], left: int, right: int, double:
 
 
 def test_metrics_collect_events_from_infos_like_the_direct_tally():
-    events = _walk_events(8)
-    metrics = WalkingMetrics(dt=4 * DT, total_mass=50.0, interval_seconds=2.0)
+    events = _walk_events(24)  # strikes every 0.5 s from 1 s on; the last toe-off at step 1309
+    metrics = WalkingMetrics(dt=4 * DT, total_mass=50.0, interval_seconds=4.0)
     metrics.start([{"x_position": 0.0, "y_position": 0.0, "foot_contacts": _contacts(0, [], 0, 0, 0, 0)}])
-    for step in range(4, 512, 4):
+    for step in range(4, 1316, 4):
         seen = [e for e in events if e.step <= step]
         info = {"x_position": step * 0.01, "y_position": 0.0, "foot_contacts": _contacts(step, seen, 0, 0, 0, 0)}
-        metrics.update([info], [step == 508])
+        metrics.update([{**info, "TimeLimit.truncated": True}], [step == 1312])
     p = metrics.episodes[0].gait
-    direct = gait_parameters(window_tally(events, 0, 508, MIN_SWING, DT))
-    assert p.heel_strikes == direct.heel_strikes == 8
+    direct = gait_parameters(window_tally(events, 0, 1312, MIN_SWING, DT))
+    assert p.heel_strikes == direct.heel_strikes == 24 and p.gait == direct.gait  # flight before the first strike
     assert p.duty_factor_left == pytest.approx(direct.duty_factor_left)
     assert p.double_support == pytest.approx(direct.double_support)
     assert p.heading_drift == 0.0 and p.missed_events == 0
     # The intervals split the same physics steps.
-    assert sum(iv.gait.duration for iv in metrics.intervals) <= p.duration
+    assert sum(iv.gait.duration + iv.gait.unsteady_time for iv in metrics.intervals) <= p.duration
     assert "gait/cadence" in interval_scalars(metrics.intervals[0])
 
 
@@ -140,7 +140,7 @@ def test_an_episode_shorter_than_a_stride_is_na_on_the_real_env():
     env = gym.make("HumanoidWalk-v0", max_episode_steps=8)
     metrics = run_policy(HandCodedGait(env), env, 8, seed=0)
     p = metrics.episodes[0].gait
-    assert p.gait == "n/a" and "shorter than one stride" in p.reason
+    assert p.gait == "n/a" and p.reason.startswith("no steady gait")
     assert metrics.summary().gait.gait == "n/a"
     _no_nan(p)
     env.close()
@@ -272,4 +272,16 @@ def test_the_gait_cycle_of_a_body_without_ankles_leaves_that_panel_empty():
     env = gym.make("HumanoidWalk-v0", model="humanoid17_noankle")
     left, _ = GaitCycleRecorder(env.unwrapped.joint_names).cycles()
     assert left.angles["ankle dorsiflexion"] is None and left.strides == 0
+    env.close()
+
+
+def test_kicks_while_falling_are_no_gait():
+    # Without the aid the hand-coded gait falls within a second, kicking on the way down: no steady gait.
+    env = gym.make("HumanoidWalk-v0")
+    metrics = run_policy(HandCodedGait(env), env, 300, seed=0)
+    assert metrics.summary().falls >= 3
+    p = metrics.summary().gait
+    assert p.gait == "n/a" and p.reason.startswith("no steady gait") and p.unsteady_time > 4.0
+    assert all(e.gait.gait == "n/a" for e in metrics.episodes)
+    _no_nan(p)
     env.close()

@@ -8,6 +8,8 @@ closes (:func:`window_tally`), from the episode's event list.
 
 from __future__ import annotations
 
+import bisect
+import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -15,6 +17,9 @@ import numpy as np
 
 from humanoid_walk_env.foot_contacts import HEEL_STRIKE, FootContacts, FootEvent
 from humanoid_walk_env.metrics.gait_parameters import GaitTally
+
+#: Seconds before a fall that belong to the fall, not to the gait: the humanoid topples in about 1 s.
+FALL_SECONDS = 1.0
 
 
 def window_tally(
@@ -67,6 +72,7 @@ def window_tally(
             same = last_strike[event.foot]
             if same is not None and in_window:
                 tally.stride_times.append((event.step - same.step) * step_seconds)
+                tally.strides_per_foot[event.foot] += 1
                 tally.stride_lengths.append(event.x - same.x)
             if previous is not None and in_window:
                 if previous.foot == event.foot:
@@ -100,7 +106,7 @@ def window_tally(
 
 
 class _EnvState:
-    """One env's episode so far."""
+    """One env's episode so far: its events, the latest counts, and the torso's trace."""
 
     def __init__(self, start: FootContacts | None, x: float | None, y: float | None) -> None:
         self.events: list[FootEvent] = []
@@ -110,11 +116,10 @@ class _EnvState:
         self.latest = start
         self.window_start = start  # counts at the open interval's start
         self.window_missed = 0
-        self.xy = (x, y)
-        self.episode_dxy = [0.0, 0.0]
-        self.window_dxy = [0.0, 0.0]
+        # (physics step, torso x, torso y) after each step, from the reset (when its position is known).
+        self.trace: list[tuple[int, float, float]] = [] if x is None or y is None else [(0, x, y)]
 
-    def take(self, contacts: FootContacts) -> None:
+    def take(self, contacts: FootContacts, x: Any, y: Any) -> None:
         for event in contacts.events:
             if event.index < self.next_index:
                 continue
@@ -124,37 +129,58 @@ class _EnvState:
             self.events.append(event)
             self.next_index = event.index + 1
         self.latest = contacts
+        if x is not None and y is not None:
+            self.trace.append((contacts.physics_steps, float(x), float(y)))
 
-    def tally(self, since: FootContacts | None, missed: int, dxy: list[float]) -> GaitTally | None:
+    def _position(self, step: int) -> tuple[float, float] | None:
+        # The torso at the last trace entry at or before ``step`` (the first entry if none is).
+        if not self.trace:
+            return None
+        k = bisect.bisect_right(self.trace, (step, math.inf, math.inf)) - 1
+        _, x, y = self.trace[max(k, 0)]
+        return x, y
+
+    def tallies(self, since: FootContacts | None, missed: int, cut_steps: int = 0) -> list[GaitTally]:
+        """The raw tallies from ``since`` to now: one, or two when the last ``cut_steps`` (a fall) are cut
+        off into a tally of their own with no strides (pooled as unsteady)."""
         now = self.latest
         if now is None:
-            return None
-        first = self.first
-        initial = first.stance if first is not None else (False, False)
+            return []
+        initial = self.first.stance if self.first is not None else (False, False)
         start = since.physics_steps if since is not None else 0
-        tally = window_tally(self.events, start, now.physics_steps, now.min_swing_steps, now.step_seconds, initial)
+        end = now.physics_steps
+        kept_end = max(start, end - cut_steps)
+        tally = window_tally(self.events, start, kept_end, now.min_swing_steps, now.step_seconds, initial)
         tally.sample_steps = now.sample_steps
-        before = since if since is not None else None
-        for k in (0, 1):
-            tally.contact_steps[k] = now.contact_steps[k] - (before.contact_steps[k] if before else 0)
-        tally.contact_double_steps = now.double_steps - (before.double_steps if before else 0)
-        tally.contact_flight_steps = now.flight_steps - (before.flight_steps if before else 0)
-        tally.dx, tally.dy = dxy
         tally.missed_events = missed
-        return tally
+        begin, finish = self._position(start), self._position(kept_end)
+        if begin is not None and finish is not None:
+            tally.dx, tally.dy = finish[0] - begin[0], finish[1] - begin[1]
+            tally.displacement_known = True
+        fall = GaitTally(physics_steps=end - kept_end, step_seconds=now.step_seconds, sample_steps=now.sample_steps)
+        # The raw contact counts come with the counts the env reported; they go with the kept part.
+        counted = tally if tally.physics_steps > 0 else fall
+        for k in (0, 1):
+            counted.contact_steps[k] = now.contact_steps[k] - (since.contact_steps[k] if since else 0)
+        counted.contact_double_steps = now.double_steps - (since.double_steps if since else 0)
+        counted.contact_flight_steps = now.flight_steps - (since.flight_steps if since else 0)
+        return [t for t in (tally, fall) if t.physics_steps > 0 or t is tally]
 
 
 class GaitEvents:
     """Collects the gait events of ``n_envs`` envs and closes them into interval and episode tallies.
 
     Envs whose info has no ``foot_contacts`` (not a HumanoidWalkEnv) are skipped: their tallies stay empty
-    and the parameters say "n/a".
+    and the parameters say "n/a". The last ``fall_seconds`` before a fall are the fall, not the gait: they
+    are set aside as unsteady.
 
     :param n_envs: number of parallel envs
+    :param fall_seconds: seconds before a fall that are cut off from the gait
     """
 
-    def __init__(self, n_envs: int = 1) -> None:
+    def __init__(self, n_envs: int = 1, fall_seconds: float = FALL_SECONDS) -> None:
         self.n_envs = int(n_envs)
+        self.fall_seconds = float(fall_seconds)
         self._envs = [_EnvState(None, None, None) for _ in range(self.n_envs)]
         self._interval = GaitTally()
         self._total = GaitTally()
@@ -168,40 +194,32 @@ class GaitEvents:
             self._envs[i] = _new_state(reset_infos, i)
 
     def update(self, i: int, info: Mapping[str, Any]) -> None:
-        """Take env ``i``'s step (hot path: new events and the displacement only).
+        """Take env ``i``'s step (hot path: new events and the torso's position only).
 
         :param i: the env's index
         :param info: its step's info
         """
         contacts = info.get("foot_contacts")
-        if contacts is None:
-            return
-        state = self._envs[i]
-        state.take(contacts)
-        x, y = info.get("x_position"), info.get("y_position")
-        if x is None or y is None:
-            return
-        px, py = state.xy
-        if px is not None and py is not None:
-            dx, dy = float(x) - px, float(y) - py
-            state.episode_dxy[0] += dx
-            state.episode_dxy[1] += dy
-            state.window_dxy[0] += dx
-            state.window_dxy[1] += dy
-        state.xy = (float(x), float(y))
+        if contacts is not None:
+            self._envs[i].take(contacts, info.get("x_position"), info.get("y_position"))
 
-    def end_episode(self, i: int, reset_infos: Sequence[Mapping[str, Any]] | None) -> GaitTally:
+    def end_episode(self, i: int, reset_infos: Sequence[Mapping[str, Any]] | None, fell: bool = False) -> GaitTally:
         """Close env ``i``'s episode (its last step was already given to :meth:`update`).
 
         :param i: the env's index
         :param reset_infos: the VecEnv's reset infos after the step (the next episode's start), or None
-        :return: the episode's tally (empty if the env reports no foot contacts)
+        :param fell: the episode ended in a fall (its last ``fall_seconds`` are cut off)
+        :return: the episode's tally, pooled (empty if the env reports no foot contacts)
         """
         state = self._envs[i]
-        episode = state.tally(state.first, state.missed, state.episode_dxy) or GaitTally()
-        window = state.tally(state.window_start, state.window_missed, state.window_dxy)
-        if window is not None:
-            self._interval.add(window)
+        cut = 0
+        if fell and state.latest is not None:
+            cut = round(self.fall_seconds / state.latest.step_seconds)
+        episode = GaitTally()
+        for tally in state.tallies(state.first, state.missed, cut):
+            episode.add(tally)
+        for tally in state.tallies(state.window_start, state.window_missed, cut):
+            self._interval.add(tally)
         self._total.add(episode)
         self._envs[i] = _new_state(reset_infos, i)
         return episode
@@ -209,12 +227,10 @@ class GaitEvents:
     def close_interval(self) -> GaitTally:
         """The tally of the interval that ends now, pooled over envs; the next one starts empty."""
         for state in self._envs:
-            window = state.tally(state.window_start, state.window_missed, state.window_dxy)
-            if window is not None:
-                self._interval.add(window)
+            for tally in state.tallies(state.window_start, state.window_missed):
+                self._interval.add(tally)
             state.window_start = state.latest
             state.window_missed = 0
-            state.window_dxy = [0.0, 0.0]
         tally, self._interval = self._interval, GaitTally()
         return tally
 
@@ -223,9 +239,8 @@ class GaitEvents:
         total = GaitTally()
         total.add(self._total)
         for state in self._envs:
-            running = state.tally(state.first, state.missed, state.episode_dxy)
-            if running is not None:
-                total.add(running)
+            for tally in state.tallies(state.first, state.missed):
+                total.add(tally)
         return total
 
 

@@ -20,6 +20,11 @@ FLIGHT_TOLERANCE = 0.01
 #: Duty factor at or above which a gait can be a walk (Alexander 1989: walking > 0.5, running < 0.5).
 WALK_DUTY_FACTOR = 0.5
 GAIT_WORDS = ("walk", "run", "hop", "skip", "n/a")
+#: Strides of each foot a window (an episode, or its part in an interval) needs to show a steady gait: a
+#: body that falls within a second kicks its feet a few times on the way down, which is no gait.
+MIN_STRIDES = 2
+#: ... while its torso moves at least this fast (m/s, either way): a falling body's kicks go nowhere.
+MIN_SPEED = 0.1
 
 
 @dataclass(frozen=True)
@@ -56,6 +61,11 @@ class GaitTally:
 
     Times are in physics steps of ``step_seconds``; stance is debounced (``foot_contacts``), the
     ``contact_*`` counts are the raw physics-rate contacts (normal force > 0). Per-foot pairs are (left, right).
+
+    A tally of one window (``window_tally``) is *raw*. Pooled with :meth:`add`, a raw window with fewer
+    than ``MIN_STRIDES`` strides of each foot, or (where the torso's displacement is known) whose torso moved
+    slower than ``MIN_SPEED``, is set aside as unsteady (only its time and contacts are counted, in
+    ``unsteady_*``), so the figures describe the steady gait only.
     """
 
     physics_steps: int = 0
@@ -83,14 +93,40 @@ class GaitTally:
     together: int = 0
     dx: float = 0.0
     dy: float = 0.0
+    displacement_known: bool = False
     missed_events: int = 0
+    strides_per_foot: list[int] = field(default_factory=lambda: [0, 0])
+    steady_windows: int = 0
+    unsteady_windows: int = 0
+    unsteady_steps: int = 0
+    unsteady_contact_steps: int = 0
+
+    @property
+    def raw(self) -> bool:
+        """True for one window's tally, False for a pool."""
+        return self.steady_windows == 0 and self.unsteady_windows == 0
 
     def add(self, other: GaitTally) -> None:
-        """Pool ``other`` into this tally."""
-        self.physics_steps += other.physics_steps
+        """Pool ``other`` into this tally (an unsteady raw window: only its time and contacts)."""
         self.step_seconds = self.step_seconds or other.step_seconds
         self.sample_steps = max(self.sample_steps, other.sample_steps)
+        if other.raw:
+            seconds = other.physics_steps * other.step_seconds
+            still = other.displacement_known and abs(other.dx) < MIN_SPEED * seconds
+            if min(other.strides_per_foot) < MIN_STRIDES or still:
+                self.unsteady_windows += 1
+                self.unsteady_steps += other.physics_steps
+                self.unsteady_contact_steps += sum(other.contact_steps) + sum(other.heel_strikes)
+                return
+            self.steady_windows += 1
+        else:
+            self.steady_windows += other.steady_windows
+            self.unsteady_windows += other.unsteady_windows
+            self.unsteady_steps += other.unsteady_steps
+            self.unsteady_contact_steps += other.unsteady_contact_steps
+        self.physics_steps += other.physics_steps
         for k in (0, 1):
+            self.strides_per_foot[k] += other.strides_per_foot[k]
             self.stance_steps[k] += other.stance_steps[k]
             self.contact_steps[k] += other.contact_steps[k]
             self.heel_strikes[k] += other.heel_strikes[k]
@@ -109,6 +145,7 @@ class GaitTally:
         self.together += other.together
         self.dx += other.dx
         self.dy += other.dy
+        self.displacement_known = self.displacement_known or other.displacement_known
         self.missed_events += other.missed_events
 
 
@@ -120,11 +157,13 @@ class GaitParameters:
         "hop" (both feet land together, or one foot lands again and again), "skip" (each foot lands
         twice in a row, with flight), or "n/a"
     :param reason: why figures are missing, or ""
-    :param duration: seconds of the window
+    :param duration: seconds of steady gait the figures cover (with no steady gait: seconds of the window)
     :param contact_rate: "physics" (contacts read after every physics step) or "control" (once per control
         step: flight is overstated, see docs/gait_lab.md)
     :param heel_strikes: heel strikes of both feet
     :param strides: same-foot heel-strike pairs
+    :param unsteady_time: seconds set aside as no steady gait (episodes, or their parts in an interval, with
+        fewer than ``MIN_STRIDES`` strides of each foot: a fall within a second, standing)
     :param cadence: heel strikes per minute (steps/min)
     :param step_length: mean forward distance between the two feet's successive heel strikes (m)
     :param stride_length: mean forward distance between one foot's successive heel strikes (m)
@@ -151,6 +190,7 @@ class GaitParameters:
     contact_rate: str
     heel_strikes: int
     strides: int
+    unsteady_time: float = 0.0
     cadence: float | None = None
     step_length: float | None = None
     stride_length: float | None = None
@@ -175,7 +215,7 @@ class GaitParameters:
 
     def scalars(self) -> dict[str, float]:
         """The defined numeric figures under their ``gait/*`` tensorboard keys."""
-        out = {}
+        out: dict[str, float] = {}
         for f in fields(self):
             value = getattr(self, f.name)
             if f.name in ("gait", "reason", "contact_rate") or value is None:
@@ -246,25 +286,41 @@ def classify(tally: GaitTally, duty_factor: float, flight: float) -> str:
 def gait_parameters(tally: GaitTally) -> GaitParameters:
     """The gait of a tally. Never raises and never returns NaN: what is undefined is None, with a reason.
 
-    :param tally: the window's counts
+    :param tally: a window's counts, or a pool of them
     """
+    if tally.raw:
+        pooled = GaitTally()
+        pooled.add(tally)
+        tally = pooled
     duration = tally.physics_steps * tally.step_seconds
+    unsteady = tally.unsteady_steps * tally.step_seconds
     rate = "physics" if tally.sample_steps == 1 else "control"
     strikes = sum(tally.heel_strikes)
     strides = len(tally.stride_times)
-    base = {"duration": duration, "contact_rate": rate, "heel_strikes": strikes, "strides": strides}
+    base = {"contact_rate": rate, "heel_strikes": strikes, "strides": strides, "unsteady_time": unsteady}
     base["missed_events"] = tally.missed_events
-    if tally.physics_steps == 0 or duration <= 0:
-        return GaitParameters("n/a", "no simulated time", **base)
-    if sum(tally.contact_steps) == 0 and strikes == 0:
-        return GaitParameters("n/a", "no foot touched the ground", **base)
-    if strides == 0:
-        return GaitParameters("n/a", "shorter than one stride (a foot must land twice)", **base)
+    if tally.steady_windows == 0:
+        base["duration"] = unsteady
+        if tally.unsteady_steps == 0:
+            return GaitParameters("n/a", "no simulated time", **base)
+        if tally.unsteady_contact_steps == 0:
+            return GaitParameters("n/a", "no foot touched the ground", **base)
+        why = (
+            f"no steady gait: no episode holds {MIN_STRIDES} strides of each foot while moving at >= {MIN_SPEED} m/s "
+            "(it falls, stands or kicks in place)"
+        )
+        return GaitParameters("n/a", why, **base)
+    base["duration"] = duration
     steps = tally.physics_steps
     duty_left, duty_right = tally.stance_steps[0] / steps, tally.stance_steps[1] / steps
     duty = 0.5 * (duty_left + duty_right)
     flight = tally.flight_steps / steps
     reasons = []
+    share = duration / (duration + unsteady)
+    if unsteady > 0:
+        reasons.append(f"over the steady {share:.0%} of the time (the rest: falls, standing, kicking in place)")
+    if share < 0.5:
+        reasons.insert(0, "no word: steady gait under half the time")
     left_time, right_time = _mean(tally.step_times[0]), _mean(tally.step_times[1])
     left_length, right_length = _mean(tally.step_lengths[0]), _mean(tally.step_lengths[1])
     all_times = tally.step_times[0] + tally.step_times[1]
@@ -278,7 +334,7 @@ def gait_parameters(tally: GaitTally) -> GaitParameters:
     if tally.missed_events:
         reasons.append(f"{tally.missed_events} events hidden by the decision interval")
     return GaitParameters(
-        gait=classify(tally, duty, flight),
+        gait=classify(tally, duty, flight) if share >= 0.5 else "n/a",
         reason="; ".join(reasons),
         cadence=60.0 * strikes / duration,
         step_length=_mean(tally.step_lengths[0] + tally.step_lengths[1]),

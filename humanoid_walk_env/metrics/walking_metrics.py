@@ -322,7 +322,7 @@ class WalkingMetrics:
             energy=energy,
             cost_of_transport=cost_of_transport(energy, self.total_mass, distance, self.min_cot_distance),
             **self._assist_fields(self._episode_assist[i], energy, distance),
-            gait=gait_parameters(self.gait_events.end_episode(i, reset_infos)),
+            gait=gait_parameters(self.gait_events.end_episode(i, reset_infos, fell)),
         )
         if fell:
             self._iv_falls += 1
