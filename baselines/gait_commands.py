@@ -3,8 +3,8 @@ env wrapper factory the CLI's YAML files name (``baselines.gait_commands.wrap_ga
 
 - :class:`CommandedGait`: the hand-coded gait with a per-decision cadence and stride (open loop: on v0
   it walks only with the aid; it is the stand-in until a balancing controller takes its place).
-- :class:`CommandedBalancedGait`: ``baselines.BalancedGait`` (issue 11) with a per-decision target speed,
-  wrapped from outside through its public ``target_speed``.
+- ``baselines.BalancedGait`` (issue 11) needs no adapter: it has ``set_command`` (target speed, heading,
+  step offsets), ``command_names`` and ``phase``; :func:`wrap_gait_commands` gives it target speeds.
 """
 
 from __future__ import annotations
@@ -110,39 +110,6 @@ class CommandedGait:
         return (actions[0] if obs.ndim == 1 else actions), next_phase
 
 
-class CommandedBalancedGait:
-    """``baselines.BalancedGait`` with its target speed set per decision (command ``target_speed``, m/s).
-
-    A wrapper from outside: it sets the controller's public ``target_speed`` between control steps
-    and passes ``predict`` through.
-
-    :param controller: a ``BalancedGait``
-    """
-
-    command_names = ("target_speed",)
-
-    def __init__(self, controller: Any) -> None:
-        if not hasattr(controller, "target_speed") or not callable(getattr(controller, "predict", None)):
-            raise ValueError(f"controller must have predict() and a target_speed, got {controller!r}")
-        self.controller = controller
-
-    def set_command(self, command: Mapping[str, float]) -> None:
-        """:param command: ``{"target_speed": v}``, v > 0 in m/s"""
-        values = _check_command(command, self.command_names)
-        if "target_speed" in values:
-            setter = getattr(self.controller, "set_command", None)
-            if callable(setter):
-                setter(values)
-            else:
-                self.controller.target_speed = values["target_speed"]
-
-    def predict(
-        self, observation: np.ndarray, state: Any = None, episode_start: Any = None, deterministic: bool = True
-    ) -> tuple[np.ndarray, Any]:
-        """``BalancedGait.predict`` unchanged (its command is set by :meth:`set_command`)."""
-        return self.controller.predict(observation, state, episode_start, deterministic)
-
-
 #: Commands of :func:`wrap_gait_commands` when none are given.
 DEFAULT_COMMANDS = {
     "hand-coded": [
@@ -152,7 +119,8 @@ DEFAULT_COMMANDS = {
         {"cadence": 1.0, "stride": 0.7},
         {"cadence": 1.0, "stride": 1.3},
     ],
-    "balanced": [{"target_speed": v} for v in (0.9, 0.6, 1.2, 1.5)],
+    # BalancedGait's default speed first (the "unchanged" action), then slower and faster ones.
+    "balanced": [{"target_speed": v} for v in (1.0, 0.7, 1.3, 1.6)],
 }
 
 
@@ -184,9 +152,9 @@ def wrap_gait_commands(
     if controller == "hand-coded":
         steered: Any = CommandedGait(env, **kwargs)
     elif controller == "balanced":
-        from baselines.balanced_gait import BalancedGait  # issue 11's controller
+        from baselines.balanced_gait import BalancedGait  # issue 11's controller: it takes commands itself
 
-        steered = CommandedBalancedGait(BalancedGait(env, **kwargs))
+        steered = BalancedGait(env, **kwargs)
     else:
         raise ValueError(f"controller must be 'balanced' or 'hand-coded', got {controller!r}")
     return ControllerCommandActions(

@@ -29,9 +29,27 @@ HumanoidWalk-v0: &humanoid
 HumanoidWalkSlippery-v0:
   <<: *humanoid
 
-# v1 (body humanoid17_v1): the same settings, not yet tuned for the new body.
-HumanoidWalk-v1:
+# v1 (body humanoid17_v1), no aid: DQN on the tree's actions, BalancedGait's target speed every 10 control
+# steps (baselines.gait_commands.wrap_gait_commands; docs/learners_unaided.md).
+HumanoidWalk-v1: &humanoid_v1
   <<: *humanoid
+  n_timesteps: !!float 3e3
+  env_wrapper:
+    - baselines.gait_commands.wrap_gait_commands:
+        controller: balanced
+        decision_interval: 10
+  env_kwargs: &balanced_env
+    # BalancedGait.env_kwargs() (tests/test_learners_unaided.py keeps them equal): pd servos, no aid
+    balance_assist: false
+    control: pd
+    pd_kp: {hip_y: 900.0, hip_x: 700.0, hip_z: 300.0, knee: 800.0, ankle_y: 300.0, ankle_x: 200.0, abdomen: 600.0, shoulder: 100.0, elbow: 60.0}
+    pd_kd: {hip_y: 60.0, hip_x: 50.0, hip_z: 20.0, knee: 50.0, ankle_y: 20.0, ankle_x: 15.0, abdomen: 40.0, shoulder: 10.0, elbow: 6.0}
+    # Staying up pays 1 per control step, about what 1 m/s of forward reward pays: without it a fall
+    # costs the learner only the few decisions its discount sees.
+    healthy_reward: 1.0
+  learning_starts: 300
+  buffer_size: 20000
+  target_update_interval: 250
 
 HumanoidWalkSlippery-v1:
-  <<: *humanoid
+  <<: *humanoid_v1

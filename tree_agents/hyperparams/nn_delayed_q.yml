@@ -41,9 +41,33 @@ HumanoidWalk-v0: &humanoid
 HumanoidWalkSlippery-v0:
   <<: *humanoid
 
-# v1 (body humanoid17_v1): the same settings, not yet tuned for the new body.
-HumanoidWalk-v1:
+# v1 (body humanoid17_v1), no aid: the teacher is BalancedGait (make_env.wrap_commands_for_nn_delayed_q).
+# Phase 1: nets (32-16 sigmoid, the balance inputs and the command) learn its pd targets and torque offsets
+# of the six sagittal joints, its state machine still the clock; phase 2: delayed Q picks its target speed
+# every 10 control steps (1.0 = its default, 0.7, 1.3, 1.6 m/s). n_timesteps counts decisions.
+HumanoidWalk-v1: &humanoid_v1
   <<: *humanoid
+  n_timesteps: !!float 3e3
+  env_wrapper:
+    - tree_agents.nn_delayed_q.make_env.wrap_commands_for_nn_delayed_q:
+        controller: balanced
+        decision_interval: 10
+  env_kwargs: &balanced_env
+    # BalancedGait.env_kwargs() (tests/test_learners_unaided.py keeps them equal): pd servos, no aid
+    balance_assist: false
+    control: pd
+    pd_kp: {hip_y: 900.0, hip_x: 700.0, hip_z: 300.0, knee: 800.0, ankle_y: 300.0, ankle_x: 200.0, abdomen: 600.0, shoulder: 100.0, elbow: 60.0}
+    pd_kd: {hip_y: 60.0, hip_x: 50.0, hip_z: 20.0, knee: 50.0, ankle_y: 20.0, ankle_x: 15.0, abdomen: 40.0, shoulder: 10.0, elbow: 6.0}
+    # Staying up pays 1 per control step, about what 1 m/s of forward reward pays: without it a fall
+    # costs the learner only the few decisions its discount sees.
+    healthy_reward: 1.0
+  hidden_sizes: [32, 16]
+  net_inputs: 'balance'
+  imitation_fraction: 0.6
+  imitation_chunk_size: 3000
+  imitation_gradient_steps: 300
+  delay: 3
+  gamma: 0.9
 
 HumanoidWalkSlippery-v1:
-  <<: *humanoid
+  <<: *humanoid_v1

@@ -1,0 +1,120 @@
+"""The learners over the balance layer on v1 with no aid: ControllerCommandActions over BalancedGait, the
+v1 YAML entries, PartitionTreeQ and NNDelayedQ (both phases) with BalancedGait. CI-sized budgets."""
+
+from __future__ import annotations
+
+import pathlib
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import yaml
+from gymnasium.utils.env_checker import check_env as gym_check_env
+from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+import humanoid_walk_env  # noqa: F401  (registers the ids)
+from baselines.balanced_gait import BalancedGait
+from baselines.gait_commands import DEFAULT_COMMANDS, wrap_gait_commands
+from tree_agents import NNDelayedQ, PartitionTreeQ
+from tree_agents.nn_delayed_q.make_env import wrap_commands_for_nn_delayed_q
+
+ROOT = pathlib.Path(__file__).parent.parent
+V1_IDS = ("HumanoidWalk-v1", "HumanoidWalkSlippery-v1")
+LEARNER_YAMLS = (
+    "tree_agents/hyperparams/tree_q.yml",
+    "baselines/hyperparams/dqn.yml",
+    "tree_agents/hyperparams/nn_delayed_q.yml",
+)
+
+
+def make_v1(env_id: str = "HumanoidWalk-v1") -> gym.Env:
+    return gym.make(env_id, **BalancedGait.env_kwargs())
+
+
+@pytest.mark.parametrize("path", LEARNER_YAMLS)
+def test_v1_entries_stand_on_balanced_gait_with_no_aid(path):
+    entries = yaml.safe_load((ROOT / path).read_text())
+    for env_id in V1_IDS:
+        env_kwargs = dict(entries[env_id]["env_kwargs"])
+        env_kwargs.pop("healthy_reward")  # the learners' reward for staying up, beside the controller's env
+        assert env_kwargs == BalancedGait.env_kwargs(), (path, env_id)
+        ((wrapper, kwargs),) = entries[env_id]["env_wrapper"][0].items()
+        assert wrapper.endswith(("wrap_gait_commands", "wrap_commands_for_nn_delayed_q"))
+        assert kwargs["controller"] == "balanced"
+
+
+@pytest.mark.filterwarnings("ignore:.*infinity:UserWarning", "ignore:.*different from the unwrapped:UserWarning")
+def test_balanced_gait_commands_pass_both_checkers():
+    env = wrap_gait_commands(make_v1(), controller="balanced", decision_interval=5, append_phase=True)
+    assert env.action_space == gym.spaces.Discrete(len(DEFAULT_COMMANDS["balanced"]))
+    assert env.observation_names[-2:] == ("command_target_speed", "cycle_phase")
+    gym_check_env(env, skip_render_check=True)
+    sb3_check_env(env, warn=False)
+    env.close()
+
+
+def test_command_zero_is_balanced_gait_at_its_default_speed_and_walks_unaided():
+    env = wrap_gait_commands(make_v1(), controller="balanced", decision_interval=10)
+    assert env.commands[0] == {"target_speed": 1.0}
+    plain = make_v1()
+    gait = BalancedGait(plain)
+    obs, _ = env.reset(seed=0)
+    plain_obs, _ = plain.reset(seed=0)
+    state, start = None, np.ones(1, dtype=bool)
+    for _ in range(30):  # 5 s, no aid
+        obs, _, terminated, _, info = env.step(0)
+        assert not terminated
+        for _ in range(10):
+            action, state = gait.predict(plain_obs[None], state, start)
+            start = np.zeros(1, dtype=bool)
+            plain_obs, *_ = plain.step(action[0])
+    np.testing.assert_array_equal(obs[:-1], plain_obs)
+    assert info["x_position"] > 3.0
+    env.close()
+    plain.close()
+
+
+def test_tree_q_learns_over_balanced_gait_and_splits_on_named_entries():
+    env = wrap_gait_commands(make_v1(), controller="balanced", decision_interval=10)
+    model = PartitionTreeQ("TreeQPolicy", env, seed=0, min_samples_split=10, min_samples_leaf=3, max_leaves=8)
+    model.learn(150)
+    text = model.export_text(decimals=2)
+    assert "state 0" in text
+    names = env.observation_names
+    if "|---" in text.splitlines()[0]:  # the tree split: its tests name observation entries
+        assert any(name in text for name in names)
+    action, _ = model.predict(env.reset(seed=0)[0], deterministic=True)
+    assert env.action_space.contains(int(action))
+
+
+def test_nn_delayed_q_with_a_balanced_gait_teacher_runs_both_phases():
+    env = wrap_commands_for_nn_delayed_q(make_v1(), controller="balanced", decision_interval=10)
+    model = NNDelayedQ(
+        "NNDelayedQPolicy",
+        env,
+        seed=0,
+        net_inputs="balance",
+        hidden_sizes=(16, 8),
+        phase_encoding="sincos",
+        imitation_chunk_size=1000,
+        imitation_gradient_steps=200,
+        delay=2,
+        walking_metrics=False,
+    )
+    # The nets drive the six sagittal joints' pd targets and their torque offsets.
+    assert model.joint_names[:6] == (
+        "right_hip_y",
+        "right_knee",
+        "right_ankle_y",
+        "left_hip_y",
+        "left_knee",
+        "left_ankle_y",
+    )
+    assert all(name.endswith("_offset") for name in model.joint_names[6:]) and len(model.joint_names) == 12
+    model.learn(300, imitation_fraction=0.7)
+    assert model.imitation_done and len(model.imitation_history) >= 2
+    first, last = model.imitation_history[0][2], model.imitation_history[-1][2]
+    moving = first > 1e-6  # a label the teacher never changes scores 0 at once
+    assert np.all(last[moving] < first[moving])
+    assert np.count_nonzero(model.q_table) > 0
+    assert type(model.get_env().get_attr("controller")[0]).__name__ == "NetCommandController"
