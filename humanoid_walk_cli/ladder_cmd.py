@@ -1,0 +1,146 @@
+"""``humanoid-walk ladder``: trained agents (from ``train``'s log folder) and fixed policies evaluated at
+descending aid levels; writes ``ladder.md``, ``ladder.csv``, ``ladder.json`` and ``ladder.png``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from humanoid_walk_cli.algos import ALGOS, get_algo
+from humanoid_walk_cli.envs import ENV_IDS, check_env_id, make_vec_env, normalise_env_kwargs
+from humanoid_walk_cli.ladder import DEFAULT_LEVELS, Ladder, check_levels, describe_level, run_ladder
+from humanoid_walk_cli.parsing import UsageError, parse_key_values
+
+
+def add_ladder_parser(sub: Any) -> None:
+    """Add the ``ladder`` subcommand.
+
+    :param sub: the subparsers of the main parser
+    """
+    p = sub.add_parser("ladder", help="evaluate agents at descending balance-aid levels: how much help they need")
+    p.add_argument("--algo", nargs="+", required=True, help=f"one or more of: {', '.join(ALGOS)}")
+    p.add_argument("--env", default="HumanoidWalk-v0", help=f"one of: {', '.join(ENV_IDS)}")
+    p.add_argument("-f", "--folder", default="logs", help="the log folder train wrote (learners)")
+    p.add_argument("--exp-id", type=int, default=0, help="run number (0: the latest)")
+    p.add_argument(
+        "--levels",
+        nargs="+",
+        default=None,
+        metavar="KP",
+        help=f"aid levels kp in N m, kd = kp / 10 (default: {' '.join(f'{v:g}' for v in DEFAULT_LEVELS)})",
+    )
+    p.add_argument("--episodes", type=int, default=3, help="episodes (seeds) per level (default 3)")
+    p.add_argument("--seed", type=int, default=0, help="the first episode's seed")
+    p.add_argument("-o", "--out", default="ladder", help="output folder (default: ladder)")
+    p.add_argument(
+        "--env-kwargs", nargs="+", metavar="KEY:VALUE", default=None, help="env keyword arguments over the run's"
+    )
+
+
+def agent_and_env(
+    algo: str, env_id: str, folder: str, exp_id: int, overrides: Mapping[str, Any], seed: int = 0
+) -> tuple[Any, Any, Any]:
+    """The agent, a one-env VecEnv with the aid (so every level can be set) and, for a learner, the
+    ``set_env`` to call after each level is set.
+
+    :param algo: the algo name
+    :param env_id: the env id
+    :param folder: ``train``'s log folder (learners)
+    :param exp_id: the run number, 0 for the latest
+    :param overrides: env kwargs over the run's
+    :param seed: seed of a fixed policy that draws random numbers
+    """
+    from humanoid_walk_cli.enjoy import find_run, load_agent, read_config
+    from humanoid_walk_cli.train import TrainConfig, prepare
+
+    spec = get_algo(algo)
+    if spec.learner:
+        run_dir = find_run(folder, algo, env_id, exp_id)
+        config = read_config(run_dir, env_id)
+        env_kwargs = {**(config.get("env_kwargs") or {}), **overrides, "balance_assist": True}
+        venv = make_vec_env(env_id, env_kwargs, config.get("env_wrapper"), n_envs=1)
+        agent = load_agent(spec, run_dir, env_id, config, venv)
+        return agent, venv, agent.set_env
+    run = prepare(TrainConfig(algo=algo, env_id=env_id, env_kwargs=dict(overrides)))
+    venv = make_vec_env(env_id, {**run.env_kwargs, "balance_assist": True}, run.settings.env_wrapper, n_envs=1)
+    return spec.build(venv, run.settings, seed, None), venv, None
+
+
+def ladders_of(
+    algos: Sequence[str],
+    env_id: str,
+    folder: str,
+    exp_id: int,
+    levels: Sequence[float],
+    episodes: int,
+    seed: int,
+    overrides: Mapping[str, Any],
+) -> list[Ladder]:
+    """Every agent's ladder.
+
+    :param algos: algo names
+    :param env_id: the env id
+    :param folder: the log folder
+    :param exp_id: the run number
+    :param levels: aid levels
+    :param episodes: episodes per level
+    :param seed: the first seed
+    :param overrides: env kwargs
+    """
+    out = []
+    for algo in algos:
+        agent, venv, prepare = agent_and_env(algo, env_id, folder, exp_id, overrides, seed)
+        try:
+            out.append(run_ladder(agent, venv, levels, episodes, seed, algo, env_id, prepare))
+        finally:
+            venv.close()
+    return out
+
+
+def write_ladder_outputs(ladders: Sequence[Ladder], out: pathlib.Path, subtitle: str = "") -> list[pathlib.Path]:
+    """``ladder.md``, ``.csv``, ``.json`` and ``.png`` in ``out``.
+
+    :param ladders: the ladders
+    :param out: the folder
+    :param subtitle: a line under the figure's title
+    """
+    from humanoid_walk_cli.ladder_report import ladder_markdown, plot_ladders, write_ladder_csv
+
+    out.mkdir(parents=True, exist_ok=True)
+    labels = {name: spec.label for name, spec in ALGOS.items()}
+    md = out / "ladder.md"
+    md.write_text(ladder_markdown(ladders, labels))
+    js = out / "ladder.json"
+    js.write_text(json.dumps([lad.to_dict() for lad in ladders], indent=1) + "\n")
+    csv_path = write_ladder_csv(ladders, out / "ladder.csv")
+    return [md, js, csv_path, plot_ladders(ladders, out / "ladder.png", labels, subtitle)]
+
+
+def run_ladder_command(args: argparse.Namespace) -> int:
+    """The ``ladder`` subcommand.
+
+    :param args: the parsed arguments
+    """
+    check_env_id(args.env)
+    for algo in args.algo:
+        get_algo(algo)
+    levels = check_levels(args.levels if args.levels is not None else DEFAULT_LEVELS)
+    if args.episodes < 1:
+        raise UsageError(f"--episodes: must be >= 1, got {args.episodes}")
+    overrides = normalise_env_kwargs(parse_key_values(args.env_kwargs, "--env-kwargs"))
+    ladders = ladders_of(args.algo, args.env, args.folder, args.exp_id, levels, args.episodes, args.seed, overrides)
+    subtitle = f"{args.env}, {args.episodes} episodes per level from seed {args.seed}, deterministic actions"
+    written = write_ladder_outputs(ladders, pathlib.Path(args.out), subtitle)
+    for ladder in ladders:
+        level = describe_level(ladder.lowest_walking_level, ladder.toppling_stiffness)
+        print(f"ladder: {ladder.algo} on {ladder.env_id}: lowest walking aid {level}")
+        for row in ladder.rows():
+            print(
+                f"  kp {row['level']:6.0f}: {row['distance_mean']:6.1f} m, {row['episode_length_mean']:5.0f} steps, "
+                f"{row['velocity_mean']:5.2f} m/s, {row['falls_per_min']:5.1f} falls/min"
+            )
+    print(f"ladder: wrote {', '.join(str(p) for p in written)}")
+    return 0

@@ -1,0 +1,130 @@
+"""The aid ladder's outputs: ``ladder.md``/``ladder.csv`` (per agent and level: distance, episode
+length, falls/min, velocity, reliance, with 95% intervals over seeds; the lowest walking level in N*m and
+in m*g*h) and ``ladder.png`` (distance against aid level, one line per agent)."""
+
+from __future__ import annotations
+
+import csv
+import math
+import pathlib
+from collections.abc import Sequence
+
+from humanoid_walk_cli.ladder import WALKING_STEPS, WALKING_VELOCITY, Ladder, describe_level
+
+_COLUMNS = ("distance", "episode_length", "velocity", "reliance")
+
+
+def write_ladder_csv(ladders: Sequence[Ladder], path: pathlib.Path) -> pathlib.Path:
+    """:param ladders: the agents' ladders
+    :param path: the CSV to write"""
+    with path.open("w", newline="") as stream:
+        writer = csv.writer(stream)
+        header = ["env_id", "algo", "level", "level_mgh", "episodes"]
+        header += [f"{c}_{s}" for c in _COLUMNS for s in ("mean", "ci95")] + ["falls_per_min", "walks"]
+        writer.writerow(header)
+        for ladder in ladders:
+            for row in ladder.rows():
+                writer.writerow([row[k] if isinstance(row[k], (str, bool)) else f"{row[k]:.6g}" for k in header])
+    return path
+
+
+def _cell(mean: float, half: float, digits: int) -> str:
+    if math.isnan(mean):
+        return "n/a"
+    return f"{mean:.{digits}f}" if math.isnan(half) else f"{mean:.{digits}f} ± {half:.{digits}f}"
+
+
+def ladder_markdown(ladders: Sequence[Ladder], labels: dict[str, str] | None = None) -> str:
+    """The ladders as markdown: one table per agent, and a summary of the lowest walking levels.
+
+    :param ladders: the agents' ladders
+    :param labels: algo name -> display name
+    """
+    labels = labels or {}
+    lines = [
+        "| agent | env | lowest walking aid |",
+        "|---|---|---|",
+    ]
+    for ladder in ladders:
+        level = describe_level(ladder.lowest_walking_level, ladder.toppling_stiffness)
+        lines.append(f"| {labels.get(ladder.algo, ladder.algo)} | {ladder.env_id} | {level} |")
+    lines += [
+        "",
+        f"Walking: every episode lasts {WALKING_STEPS} control steps without a fall and the mean velocity is"
+        f" >= {WALKING_VELOCITY} m/s; the lowest walking aid is the lowest level of the unbroken walking run"
+        " from the top. kd = kp / 10; the yaw aid scales with kp (0: no aid at all).",
+        "",
+    ]
+    for ladder in ladders:
+        lines += [
+            f"#### {labels.get(ladder.algo, ladder.algo)} on {ladder.env_id} "
+            f"(m g h = {ladder.toppling_stiffness:.0f} N m)",
+            "",
+            "| kp (N m) | kp / m g h | episodes | distance (m) | episode length (steps) | falls / min "
+            "| velocity (m/s) | aid reliance | walks |",
+            "|---|---|---|---|---|---|---|---|---|",
+        ]
+        for row in ladder.rows():
+            cells = [
+                f"{row['level']:.0f}",
+                f"{row['level_mgh']:.2f}",
+                str(row["episodes"]),
+                _cell(row["distance_mean"], row["distance_ci95"], 1),
+                _cell(row["episode_length_mean"], row["episode_length_ci95"], 0),
+                f"{row['falls_per_min']:.1f}",
+                _cell(row["velocity_mean"], row["velocity_ci95"], 2),
+                _cell(row["reliance_mean"], row["reliance_ci95"], 2),
+                "yes" if row["walks"] else "no",
+            ]
+            lines.append("| " + " | ".join(cells) + " |")
+        lines.append("")
+    lines.append(
+        "Each cell: mean ± half-width of the 95% interval over episodes (Student's t); one episode: no interval."
+    )
+    return "\n".join(lines) + "\n"
+
+
+def plot_ladders(
+    ladders: Sequence[Ladder], path: pathlib.Path, labels: dict[str, str] | None = None, subtitle: str = ""
+) -> pathlib.Path:
+    """Distance per episode against the aid level, one line per agent (95% band), one panel per env.
+
+    :param ladders: the agents' ladders
+    :param path: the PNG to write
+    :param labels: algo name -> display name
+    :param subtitle: a line under the title
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    labels = labels or {}
+    envs = list(dict.fromkeys(lad.env_id for lad in ladders))
+    fig, axes = plt.subplots(1, len(envs), figsize=(6.5 * len(envs), 4.4), squeeze=False, sharey=True)
+    for ax, env_id in zip(axes[0], envs):
+        mgh = math.nan
+        for ladder in (lad for lad in ladders if lad.env_id == env_id):
+            mgh = ladder.toppling_stiffness
+            rows = ladder.rows()
+            x = np.array([r["level"] for r in rows])
+            mean = np.array([r["distance_mean"] for r in rows])
+            half = np.nan_to_num(np.array([r["distance_ci95"] for r in rows]))
+            line = ax.plot(x, mean, marker="o", label=labels.get(ladder.algo, ladder.algo))[0]
+            ax.fill_between(x, mean - half, mean + half, color=line.get_color(), alpha=0.15)
+        if math.isfinite(mgh):
+            ax.axvline(mgh, color="grey", linestyle=":", linewidth=1)
+            ax.text(mgh, ax.get_ylim()[1], " m g h", color="grey", va="top", fontsize=8)
+        ax.set_xscale("symlog", linthresh=50.0)
+        ax.invert_xaxis()  # the aid drops from left to right, as a curriculum lowers it
+        ax.set_xlabel("balance aid kp (N m), kd = kp / 10")
+        ax.set_title(env_id)
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel(f"distance per episode (m), {WALKING_STEPS} control steps at most")
+    axes[0][-1].legend(fontsize=8)
+    fig.suptitle("How much help does each agent need?" + (f"\n{subtitle}" if subtitle else ""), fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
