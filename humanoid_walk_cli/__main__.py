@@ -123,6 +123,14 @@ def build_parser() -> argparse.ArgumentParser:
     comp.add_argument("--eval-steps", type=int, default=None, help="control steps of evaluation (default 1000)")
     _add_env_kwargs(comp)
     comp.add_argument(
+        "--ladder-levels",
+        nargs="+",
+        default=None,
+        metavar="KP",
+        help="aid ladder after training, kp levels in N m (default 1500 1000 600 400 200 100 50 0; --quick: "
+        "1500 400 0; 'none': no ladder)",
+    )
+    comp.add_argument(
         "--quick",
         action="store_true",
         help="preset: 2 seeds x 2000 control steps, 2 s intervals (a few minutes on 2 cores)",
@@ -244,6 +252,7 @@ def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
         eval_steps=args.eval_steps if args.eval_steps is not None else base.eval_steps,
         env_kwargs=parse_key_values(args.env_kwargs, "--env-kwargs"),
         command="humanoid-walk " + shlex.join(argv),
+        ladder_levels=_ladder_levels(args.ladder_levels, base.ladder_levels),
     )
     if config.control_steps < 1:
         raise UsageError(f"-n/--n-timesteps: must be >= 1 control step, got {config.control_steps}")
@@ -258,6 +267,16 @@ def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
             f"tensorboard --logdir {config.out}/tb"
         )
     return code
+
+
+def _ladder_levels(given: list[str] | None, default: Sequence[float]) -> list[float]:
+    from humanoid_walk_cli.ladder import check_levels
+
+    if given is None:
+        return list(default)
+    if [g.lower() for g in given] == ["none"]:
+        return []
+    return check_levels(given, "--ladder-levels")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

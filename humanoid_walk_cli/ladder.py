@@ -243,6 +243,33 @@ def run_ladder(
     return ladder
 
 
+def pooled_ladders(dicts: Sequence[dict[str, Any]]) -> list[Ladder]:
+    """One ladder per (env, algo) with the episodes of several runs (seeds) pooled level by level.
+
+    :param dicts: ``Ladder.to_dict`` of each run
+    """
+    pooled: dict[tuple[str, str], Ladder] = {}
+    for data in dicts:
+        ladder = Ladder.from_dict(data)
+        key = (ladder.env_id, ladder.algo)
+        if key not in pooled:
+            pooled[key] = ladder
+            continue
+        by_level = {r.level: r for r in pooled[key].rungs}
+        for rung in ladder.rungs:
+            old = by_level.get(rung.level)
+            by_level[rung.level] = rung if old is None else Rung(
+                rung.level,
+                old.distances + rung.distances,
+                old.lengths + rung.lengths,
+                old.falls + rung.falls,
+                old.velocities + rung.velocities,
+                old.reliance + rung.reliance,
+            )
+        pooled[key].rungs = [by_level[level] for level in sorted(by_level, reverse=True)]
+    return list(pooled.values())
+
+
 def describe_level(level: float | None, toppling_stiffness: float) -> str:
     """``"400 N m (1.12 m g h)"``, or ``"does not walk"``.
 

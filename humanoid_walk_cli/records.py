@@ -48,6 +48,7 @@ class RunSummary:
     :param model_path: the saved model zip, or None for a fixed policy
     :param assist_curriculum: what an aid curriculum reached (final and lowest walking kp, its history),
         or None for a fixed aid
+    :param ladder: the aid ladder after training (``Ladder.to_dict``), or None
     """
 
     algo: str
@@ -62,6 +63,7 @@ class RunSummary:
     evaluation: dict[str, float] | None
     model_path: str | None
     assist_curriculum: dict[str, Any] | None = None
+    ladder: dict[str, Any] | None = None
 
 
 def summary_dict(summary: WalkingSummary) -> dict[str, Any]:

@@ -49,10 +49,18 @@ class Column:
             "eval_assist_positive_work": evaluation.get("assist_positive_work", _NAN),
             "eval_assist_negative_work": evaluation.get("assist_negative_work", _NAN),
             "eval_episode_length": evaluation.get("mean_episode_length", _NAN),
+            "ladder_lowest_walking_kp": _lowest_walking(run),
+            "curriculum_lowest_walking_kp": (run.assist_curriculum or {}).get("lowest_walking_kp", _NAN),
             "train_falls_per_min": run.train.get("falls_per_min", _NAN),
             "control_steps": float(run.control_steps),
             "wall_time": run.wall_time,
         }[self.key]
+
+
+def _lowest_walking(run: RunSummary) -> float:
+    """The run's lowest walking aid on its ladder; NaN without a ladder or if it walked at no level."""
+    level = (run.ladder or {}).get("lowest_walking_level")
+    return _NAN if level is None else float(level)
 
 
 COLUMNS = (
@@ -68,6 +76,8 @@ COLUMNS = (
     Column("eval_assist_reliance", "eval aid reliance (per m g h)", 2),
     Column("eval_assist_positive_work", "eval aid work + (J)", 0),
     Column("eval_assist_negative_work", "eval aid work - (J)", 0),
+    Column("ladder_lowest_walking_kp", "ladder: lowest walking aid (N m)", 0),
+    Column("curriculum_lowest_walking_kp", "curriculum: lowest aid walked in training (N m)", 0),
     Column("train_falls_per_min", "training falls / min", 1),
     Column("control_steps", "training control steps", 0),
     Column("wall_time", "wall time (s)", 0),

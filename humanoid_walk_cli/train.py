@@ -63,6 +63,8 @@ class TrainConfig:
     :param verbose: SB3's verbosity
     :param assist_curriculum: ``AssistCurriculum`` keyword arguments over the YAML's (``{}``: on with the
         YAML's or the defaults); None: as the YAML says (off without an ``assist_curriculum`` entry)
+    :param ladder_levels: after the evaluation, run the aid ladder at these kp levels (one episode per
+        env and level: ``humanoid_walk_cli.ladder``); None: no ladder
     :param yaml_entry: the agent's YAML entry to read (e.g. ``HumanoidWalk-v0-weaning``); None: ``env_id``'s
     """
 
@@ -84,6 +86,7 @@ class TrainConfig:
     verbose: int = 0
     assist_curriculum: dict[str, Any] | None = None
     yaml_entry: str | None = None
+    ladder_levels: list[float] | None = None
 
 
 @dataclass
@@ -187,7 +190,8 @@ def planned_control_steps(run: PreparedRun) -> int:
     :param run: the prepared run
     """
     interval = _wrapper_interval(run.settings.env_wrapper)
-    return _budget(run, interval) * interval + run.config.eval_steps * int(run.settings.n_envs or 1)
+    ladder = len(run.config.ladder_levels or ()) * 1000  # at most: a full episode per level and env
+    return _budget(run, interval) * interval + (run.config.eval_steps + ladder) * int(run.settings.n_envs or 1)
 
 
 def _wrapper_interval(env_wrapper: Any) -> int:
@@ -330,6 +334,9 @@ def execute(
         # A weaned agent is evaluated at the level its training ended at, not the one it started from.
         kp = None if reached is None else reached["final_kp"]
         evaluation = evaluate(run, agent, report, should_stop, assist_kp=kp)
+    ladder = None
+    if run.config.ladder_levels and not interrupted:
+        ladder = ladder_after_training(run, agent, report, should_stop)
     summary = RunSummary(
         algo=spec.name,
         env_id=config.env_id,
@@ -343,6 +350,7 @@ def execute(
         evaluation=evaluation,
         model_path=model_path,
         assist_curriculum=reached,
+        ladder=ladder,
     )
     write_intervals(run.run_dir / INTERVALS_FILE, metrics.intervals if metrics is not None else [])
     write_summary(run.run_dir / SUMMARY_FILE, summary)
@@ -408,3 +416,39 @@ def _record_reached(run: PreparedRun, reached: dict[str, Any]) -> None:
     used = yaml.safe_load(path.read_text()) or {}
     used["assist_reached"] = {k: v for k, v in reached.items() if k != "history"}
     path.write_text(yaml.safe_dump(used, sort_keys=False))
+
+
+def ladder_after_training(
+    run: PreparedRun,
+    agent: Any,
+    report: Callable[[int], Any] | None = None,
+    should_stop: Callable[[], bool] | None = None,
+) -> dict[str, Any] | None:
+    """The trained agent's aid ladder (``run.config.ladder_levels``), one episode per env and level on
+    fresh aided envs; None if it was interrupted.
+
+    :param run: the prepared run
+    :param agent: the trained agent
+    :param report: progress, or None
+    :param should_stop: polled every step, or None
+    """
+    from dataclasses import replace
+
+    from humanoid_walk_cli.ladder import run_ladder
+    from humanoid_walk_cli.progress import ProgressVecEnv, StopRequested
+
+    seed = 20_000 if run.config.seed is None else run.config.seed + 20_000
+    n_envs = int(run.settings.n_envs or 1)
+    aided = replace(run, env_kwargs={**run.env_kwargs, "balance_assist": True})  # every level settable
+    venv = ProgressVecEnv(build_venv(aided, n_envs, seed, monitor=False), report, should_stop)
+    prepare = agent.set_env if run.spec.learner else None
+    try:
+        ladder = run_ladder(
+            agent, venv, run.config.ladder_levels or (), n_envs, seed, run.spec.name, run.config.env_id, prepare
+        )
+    except (KeyboardInterrupt, StopRequested):
+        return None
+    finally:
+        venv.flush()
+        venv.close()
+    return ladder.to_dict()

@@ -38,10 +38,10 @@ def test_tiny_compare_writes_every_file_with_every_agent(tmp_path: pathlib.Path)
     # Tiny budgets: the point is that every agent runs through every stage, not that it learns.
     result = run_cli(
         "compare", "--algos", "all", "--seeds", "1", "-n", "240", "--interval", "1",
-        "--eval-steps", "120", "-j", "2", "-o", str(out), cwd=tmp_path,
-    )  # fmt: skip
+        "--eval-steps", "120", "-j", "2", "-o", str(out), "--ladder-levels", "0", cwd=tmp_path,
+    )  # fmt: skip  (the ladder at no aid only: everything falls within a second, a short episode)
     assert result.returncode == 0, result.stderr[-3000:]
-    for name in ("forward_velocity.png", "results.md", "results.csv"):
+    for name in ("forward_velocity.png", "results.md", "results.csv", "ladder.png", "ladder.md", "ladder.csv"):
         assert (out / name).stat().st_size > 0, name
     with (out / "results.csv").open() as stream:
         rows = list(csv.DictReader(stream))
@@ -51,6 +51,8 @@ def test_tiny_compare_writes_every_file_with_every_agent(tmp_path: pathlib.Path)
     # Every agent's gait has its biomechanical word (n/a when the evaluation was too short for a stride).
     assert all(r["eval_gait"] in ("walk", "run", "hop", "skip", "n/a") for r in rows), [r["eval_gait"] for r in rows]
     markdown = (out / "results.md").read_text()
+    assert "the aid ladder" in markdown and "| kp (N m) |" in markdown
+    assert all(r["ladder_lowest_walking_kp_mean"] == "nan" for r in rows)  # nobody walks without the aid
     for spec in ALGOS.values():
         if any(spec.supports(e) for e in ENVS):
             assert f"| {spec.label} |" in markdown

@@ -19,6 +19,7 @@ from tqdm import tqdm
 
 from humanoid_walk_cli.algos import ALGOS, get_algo
 from humanoid_walk_cli.envs import COMPARE_ENV_IDS, check_env_id, make_env
+from humanoid_walk_cli.ladder import DEFAULT_LEVELS, QUICK_LEVELS, pooled_ladders
 from humanoid_walk_cli.parsing import UsageError
 from humanoid_walk_cli.records import INTERVALS_FILE, RunSummary, read_intervals
 from humanoid_walk_cli.results import rows, write_csv, write_markdown
@@ -41,6 +42,7 @@ class CompareConfig:
     :param env_kwargs: env keyword arguments for every run
     :param save_freq: agent steps between checkpoints of the learners (<= 0: only the final save)
     :param command: the command line, written into results.md
+    :param ladder_levels: the aid ladder's kp levels each trained agent is evaluated at (empty: none)
     """
 
     envs: Sequence[str] = COMPARE_ENV_IDS
@@ -54,10 +56,17 @@ class CompareConfig:
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     save_freq: int = 10_000
     command: str = ""
+    ladder_levels: Sequence[float] = DEFAULT_LEVELS
 
 
 #: ``--quick``: every agent on both grounds, 2 seeds, 2,000 control steps (33 s simulated) per run.
-QUICK = {"seeds": 2, "control_steps": 2000, "interval_seconds": 2.0, "eval_steps": 1000}
+QUICK = {
+    "seeds": 2,
+    "control_steps": 2000,
+    "interval_seconds": 2.0,
+    "eval_steps": 1000,
+    "ladder_levels": QUICK_LEVELS,
+}
 
 
 def runs_of(config: CompareConfig) -> list[PreparedRun]:
@@ -89,6 +98,7 @@ def runs_of(config: CompareConfig) -> list[PreparedRun]:
                 eval_steps=config.eval_steps,
                 save_freq=config.save_freq,
                 run_id=seed + 1,
+                ladder_levels=list(config.ladder_levels) or None,
             )
         )
         for env_id in config.envs
@@ -271,7 +281,20 @@ def write_outputs(config: CompareConfig, summaries: Sequence[RunSummary]) -> lis
         ]
     ).strip()
     table = rows(ordered, labels)
-    return [figure, write_csv(table, out / "results.csv"), write_markdown(table, out / "results.md", header)]
+    written = [figure, write_csv(table, out / "results.csv")]
+    ladders = pooled_ladders([s.ladder for s in ordered if s.ladder])
+    ladder_section = ""
+    if ladders:
+        from humanoid_walk_cli.ladder_cmd import write_ladder_outputs
+        from humanoid_walk_cli.ladder_report import ladder_markdown
+
+        written += write_ladder_outputs(ladders, out, subtitle=f"after training; {budget}")
+        ladder_section = "\n## How much help each agent needs: the aid ladder (episodes pooled over seeds)\n\n"
+        ladder_section += ladder_markdown(ladders, labels)
+    md = write_markdown(table, out / "results.md", header)
+    if ladder_section:
+        md.write_text(md.read_text() + ladder_section)
+    return [*written, md]
 
 
 def with_quick(config: CompareConfig) -> CompareConfig:
