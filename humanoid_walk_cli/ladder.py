@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from humanoid_walk_cli.parsing import UsageError
-from humanoid_walk_cli.stats import mean_ci
+from humanoid_walk_cli.stats import bootstrap_ci
 
 if TYPE_CHECKING:
     from stable_baselines3.common.vec_env import VecEnv
@@ -117,7 +117,7 @@ class Ladder:
         return lowest
 
     def rows(self) -> list[dict[str, Any]]:
-        """One dict per level: means and 95% half-widths over the episodes."""
+        """One dict per level: IQM and 95% bootstrap interval over the episodes (``stats.bootstrap_ci``)."""
         out = []
         for rung in self.rungs:
             row: dict[str, Any] = {
@@ -133,8 +133,8 @@ class Ladder:
                 ("velocity", rung.velocities),
                 ("reliance", rung.reliance),
             ):
-                mean, half = mean_ci([float(v) for v in values])
-                row[f"{key}_mean"], row[f"{key}_ci95"] = float(mean), float(half)
+                point, low, high = bootstrap_ci([float(v) for v in values])
+                row[f"{key}_iqm"], row[f"{key}_ci_low"], row[f"{key}_ci_high"] = float(point), float(low), float(high)
             row["falls_per_min"] = rung.falls_per_min(self.dt)
             row["walks"] = rung.walks
             out.append(row)

@@ -139,8 +139,8 @@ def run_ladder_command(args: argparse.Namespace) -> int:
         print(f"ladder: {ladder.algo} on {ladder.env_id}: lowest walking aid {level}")
         for row in ladder.rows():
             print(
-                f"  kp {row['level']:6.0f}: {row['distance_mean']:6.1f} m, {row['episode_length_mean']:5.0f} steps, "
-                f"{row['velocity_mean']:5.2f} m/s, {row['falls_per_min']:5.1f} falls/min"
+                f"  kp {row['level']:6.0f}: {row['distance_iqm']:6.1f} m, {row['episode_length_iqm']:5.0f} steps, "
+                f"{row['velocity_iqm']:5.2f} m/s, {row['falls_per_min']:5.1f} falls/min (IQM over episodes)"
             )
     print(f"ladder: wrote {', '.join(str(p) for p in written)}")
     return 0

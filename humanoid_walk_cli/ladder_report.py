@@ -20,7 +20,7 @@ def write_ladder_csv(ladders: Sequence[Ladder], path: pathlib.Path) -> pathlib.P
     with path.open("w", newline="") as stream:
         writer = csv.writer(stream)
         header = ["env_id", "algo", "level", "level_mgh", "episodes"]
-        header += [f"{c}_{s}" for c in _COLUMNS for s in ("mean", "ci95")] + ["falls_per_min", "walks"]
+        header += [f"{c}_{s}" for c in _COLUMNS for s in ("iqm", "ci_low", "ci_high")] + ["falls_per_min", "walks"]
         writer.writerow(header)
         for ladder in ladders:
             for row in ladder.rows():
@@ -28,10 +28,11 @@ def write_ladder_csv(ladders: Sequence[Ladder], path: pathlib.Path) -> pathlib.P
     return path
 
 
-def _cell(mean: float, half: float, digits: int) -> str:
-    if math.isnan(mean):
+def _cell(row: dict, key: str, digits: int) -> str:
+    point, low, high = row[f"{key}_iqm"], row[f"{key}_ci_low"], row[f"{key}_ci_high"]
+    if math.isnan(point):
         return "n/a"
-    return f"{mean:.{digits}f}" if math.isnan(half) else f"{mean:.{digits}f} ± {half:.{digits}f}"
+    return f"{point:.{digits}f}" if math.isnan(low) else f"{point:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
 
 
 def ladder_markdown(ladders: Sequence[Ladder], labels: dict[str, str] | None = None) -> str:
@@ -69,17 +70,18 @@ def ladder_markdown(ladders: Sequence[Ladder], labels: dict[str, str] | None = N
                 f"{row['level']:.0f}",
                 f"{row['level_mgh']:.2f}",
                 str(row["episodes"]),
-                _cell(row["distance_mean"], row["distance_ci95"], 1),
-                _cell(row["episode_length_mean"], row["episode_length_ci95"], 0),
+                _cell(row, "distance", 1),
+                _cell(row, "episode_length", 0),
                 f"{row['falls_per_min']:.1f}",
-                _cell(row["velocity_mean"], row["velocity_ci95"], 2),
-                _cell(row["reliance_mean"], row["reliance_ci95"], 2),
+                _cell(row, "velocity", 2),
+                _cell(row, "reliance", 2),
                 "yes" if row["walks"] else "no",
             ]
             lines.append("| " + " | ".join(cells) + " |")
         lines.append("")
     lines.append(
-        "Each cell: mean ± half-width of the 95% interval over episodes (Student's t); one episode: no interval."
+        "Each cell: IQM over the level's episodes (one per seed) [95% percentile bootstrap interval]; one"
+        " episode: no interval."
     )
     return "\n".join(lines) + "\n"
 
@@ -109,10 +111,12 @@ def plot_ladders(
             mgh = ladder.toppling_stiffness
             rows = ladder.rows()
             x = np.array([r["level"] for r in rows])
-            mean = np.array([r["distance_mean"] for r in rows])
-            half = np.nan_to_num(np.array([r["distance_ci95"] for r in rows]))
-            line = ax.plot(x, mean, marker="o", label=labels.get(ladder.algo, ladder.algo))[0]
-            ax.fill_between(x, mean - half, mean + half, color=line.get_color(), alpha=0.15)
+            point = np.array([r["distance_iqm"] for r in rows])
+            low = np.array([r["distance_ci_low"] for r in rows])
+            high = np.array([r["distance_ci_high"] for r in rows])
+            line = ax.plot(x, point, marker="o", label=labels.get(ladder.algo, ladder.algo))[0]
+            ax.fill_between(x, np.where(np.isnan(low), point, low), np.where(np.isnan(high), point, high),
+                            color=line.get_color(), alpha=0.15)  # fmt: skip
         if math.isfinite(mgh):
             ax.axvline(mgh, color="grey", linestyle=":", linewidth=1)
             ax.text(mgh, ax.get_ylim()[1], " m g h", color="grey", va="top", fontsize=8)

@@ -52,7 +52,7 @@ def test_tiny_compare_writes_every_file_with_every_agent(tmp_path: pathlib.Path)
     assert all(r["eval_gait"] in ("walk", "run", "hop", "skip", "n/a") for r in rows), [r["eval_gait"] for r in rows]
     markdown = (out / "results.md").read_text()
     assert "the aid ladder" in markdown and "| kp (N m) |" in markdown
-    assert all(r["ladder_lowest_walking_kp_mean"] in ("nan", "n/a") for r in rows)  # nobody walks without the aid
+    assert all(r["ladder_lowest_walking_kp_iqm"] in ("nan", "n/a") for r in rows)  # nobody walks without the aid
     for spec in ALGOS.values():
         if any(spec.supports(e) for e in ENVS):
             assert f"| {spec.label} |" in markdown
