@@ -27,7 +27,7 @@ test: setup lint
 	$(PY) -m pytest -q
 
 demo: setup
-	$(VENV)/bin/humanoid-walk compare --quick -o results/demo
+	$(VENV)/bin/humanoid-walk compare --demo
 
 bench: setup
 	$(PY) benchmarks/env_speed.py

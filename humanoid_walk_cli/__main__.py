@@ -87,7 +87,9 @@ def build_parser() -> argparse.ArgumentParser:
     enjoy.add_argument("-f", "--folder", default="logs", help="the log folder train wrote")
     enjoy.add_argument("--exp-id", type=int, default=0, help="run number (0: the latest)")
     enjoy.add_argument("--episodes", type=int, default=1)
-    enjoy.add_argument("--video", default=None, metavar="OUT.mp4", help="record the first episode (headless)")
+    enjoy.add_argument(
+        "--video", default=None, metavar="OUT.mp4|OUT.gif", help="record episode 0 (headless; .gif: a short clip)"
+    )
     enjoy.add_argument("--stochastic", action="store_true", help="sample actions instead of the greedy ones")
     enjoy.add_argument(
         "--gait-cycle", default=None, metavar="OUT.png", help="draw hip, knee, ankle over the normalised stride"
@@ -134,6 +136,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--quick",
         action="store_true",
         help="preset: 2 seeds x 2000 control steps, 2 s intervals (a few minutes on 2 cores)",
+    )
+    comp.add_argument(
+        "--demo",
+        action="store_true",
+        help="preset of `make demo`: tree-q, dqn, random and hand-coded on HumanoidWalk-v0 (aid on), 2 seeds x "
+        "40000 control steps, then a GIF of tree-q walking (about 5 minutes on 2 cores)",
     )
     add_queue_arguments(comp)  # --storage/--study-name: the runs shared through an Optuna study
     add_tune_parser(sub)
@@ -235,9 +243,14 @@ def _enjoy(args: argparse.Namespace) -> int:
 
 
 def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
-    from humanoid_walk_cli.compare.run import QUICK, CompareConfig, compare
+    from humanoid_walk_cli.compare.run import DEMO, QUICK, CompareConfig, compare
 
-    base = CompareConfig(**QUICK, out="results/quick") if args.quick else CompareConfig()
+    if args.quick and args.demo:
+        raise UsageError("--quick and --demo are two presets: give one of them")
+    if args.demo:
+        base = CompareConfig(**DEMO)
+    else:
+        base = CompareConfig(**QUICK, out="results/quick") if args.quick else CompareConfig()
     algos = args.algos or list(base.algos)
     if algos == ["all"]:
         algos = list(ALGOS)
@@ -266,6 +279,8 @@ def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
             f"compare: wrote {config.out}/forward_velocity.png, results.md, results.csv; "
             f"tensorboard --logdir {config.out}/tb"
         )
+    if code == 0 and args.demo:
+        _demo_gif(config)
     return code
 
 
@@ -277,6 +292,22 @@ def _ladder_levels(given: list[str] | None, default: Sequence[float]) -> list[fl
     if [g.lower() for g in given] == ["none"]:
         return []
     return check_levels(given, "--ladder-levels")
+
+
+def _demo_gif(config: Any) -> None:
+    """The demo's clip: the first seed of ``DEMO_GIF_ALGO`` walking greedily, as ``enjoy --video`` films it."""
+    from humanoid_walk_cli.compare.run import DEMO_GIF_ALGO
+    from humanoid_walk_cli.enjoy import watch
+
+    if DEMO_GIF_ALGO not in config.algos:
+        return
+    gif = f"{config.out}/{DEMO_GIF_ALGO.replace('-', '_')}_walk.gif"
+    env_id = config.envs[0]  # one clip: the first ground's
+    (result,) = watch(f"{config.out}/logs", DEMO_GIF_ALGO, env_id, exp_id=1, video=gif, seed=0)
+    print(
+        f"compare: {gif}: {DEMO_GIF_ALGO} seed 0 on {env_id}, greedy, {result.velocity:.2f} m/s over "
+        f"{result.length} control steps (the GIF shows its first seconds)"
+    )
 
 
 def main(argv: Sequence[str] | None = None) -> int:

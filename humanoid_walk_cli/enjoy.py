@@ -137,7 +137,8 @@ def watch(
     :param env_id: the env id
     :param episodes: number of episodes, >= 1
     :param exp_id: the run number, 0 for the latest
-    :param video: record the first episode to this mp4 path, or None
+    :param video: record the first episode to this path, or None: ``.mp4`` films every control step,
+        ``.gif`` keeps a short, small clip (``gif.GifRecorder``: 15 frames/s, at most 8 s)
     :param deterministic: greedy actions (SB3's ``deterministic``)
     :param seed: seed of the first reset
     :param env_kwargs: env arguments that win over the ones the run was trained with (``--env-kwargs``,
@@ -149,15 +150,16 @@ def watch(
     check_env_id(env_id)
     if episodes < 1:
         raise UsageError(f"--episodes: must be >= 1, got {episodes}")
-    if video is not None and not video.endswith(".mp4"):
-        raise UsageError(f"--video: must be a path ending in .mp4, got {video!r}")
+    if video is not None and not video.endswith((".mp4", ".gif")):
+        raise UsageError(f"--video: must be a path ending in .mp4 or .gif, got {video!r}")
+    gif = video if video is not None and video.endswith(".gif") else None
     overrides = normalise_env_kwargs(env_kwargs or {})
     if gait_cycle is not None and not gait_cycle.endswith(".png"):
         raise UsageError(f"--gait-cycle: must be a path ending in .png, got {gait_cycle!r}")
     run_dir = find_run(log_folder, algo, env_id, exp_id)
     config = read_config(run_dir, env_id)
     # A folder that does not exist yet: RecordVideo warns about overwriting an existing one.
-    video_dir = str(pathlib.Path(tempfile.mkdtemp(prefix="humanoid-walk-")) / "video") if video else None
+    video_dir = str(pathlib.Path(tempfile.mkdtemp(prefix="humanoid-walk-")) / "video") if video and not gif else None
 
     cycles: GaitCycleRecorder | None = None
 
@@ -168,6 +170,10 @@ def watch(
 
             cycles = GaitCycleRecorder(env.unwrapped.joint_names)
             env = _JointRecorder(env, cycles)
+        if gif is not None:
+            from humanoid_walk_cli.gif import GifRecorder
+
+            env = GifRecorder(env, gif)
         if video_dir is not None:
             from gymnasium.wrappers import RecordVideo
 

@@ -232,3 +232,8 @@ def test_enjoy_env_kwargs_override_the_trained_env(tmp_path: pathlib.Path) -> No
     assert bad.returncode == 2 and "--env-kwargs: unknown key 'frction'" in bad.stderr
     bad = run_cli("enjoy", "--algo", "hand-coded", "-f", "logs", "--env-kwargs", "friction:-1", cwd=tmp_path)
     assert bad.returncode == 2 and "error: --env-kwargs:" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_demo_and_quick_are_exclusive_presets(tmp_path: pathlib.Path) -> None:
+    done = run_cli("compare", "--quick", "--demo", cwd=tmp_path)
+    assert done.returncode == 2 and "--quick and --demo" in done.stderr

@@ -74,3 +74,22 @@ def test_real_c_warnings_and_errors_still_show_and_fds_are_restored():
     assert out.index("python line inside") < out.index("caught:") < out.index("fd 1 after")
     assert "fd 2 after" in err and "RuntimeError: a real error" in err
     assert "argv[0]=" not in out and "pybullet build time" not in err
+
+
+def test_cli_commands_print_no_c_chatter_and_no_v0_notice(tmp_path):
+    """``humanoid-walk train`` and ``enjoy`` (a worker-free path) and ``compare`` (spawned workers)."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""), MPLBACKEND="Agg")
+    cli = [sys.executable, "-m", "humanoid_walk_cli"]
+    commands = [
+        [*cli, "train", "--algo", "hand-coded", "-n", "60", "-f", "logs", "--eval-steps", "0"],
+        [*cli, "enjoy", "--algo", "hand-coded", "-f", "logs", "--video", str(tmp_path / "walk.gif")],
+        [*cli, "compare", "--algos", "random", "--envs", "HumanoidWalk-v0", "--seeds", "1", "-n", "60",
+         "--eval-steps", "30", "--interval", "0.5", "-j", "1", "-o", "cmp"],
+    ]  # fmt: skip
+    for command in commands:
+        done = subprocess.run(command, capture_output=True, env=env, timeout=300, cwd=tmp_path, text=True)
+        assert done.returncode == 0, done.stderr[-2000:]
+        for noise in ("argv[0]=", "pybullet build time", "is out of date"):
+            assert noise not in done.stdout + done.stderr, (command[3], noise)
+    gif = tmp_path / "walk.gif"
+    assert gif.read_bytes()[:6] == b"GIF89a" and 1_000 < gif.stat().st_size < 2_000_000

@@ -68,6 +68,24 @@ QUICK = {
     "ladder_levels": QUICK_LEVELS,
 }
 
+#: ``--demo`` (``make demo``): what fits in about 5 minutes on 2 cores and still shows learning: tree Q
+#: from the random actor's level to a walk, beside the random actor, the hand-coded gait and DQN on the
+#: same budget, one ground, the balance aid on (kp 1500, the YAML entries'). Left out: the slippery
+#: ground, PPO, NN + delayed Q, the third seed and the aid ladder: ``compare --algos all --seeds 3 -n 40000``
+#: has them.
+DEMO = {
+    "envs": ("HumanoidWalk-v0",),
+    "algos": ("tree-q", "dqn", "random", "hand-coded"),
+    "seeds": 2,
+    "control_steps": 40_000,
+    "interval_seconds": 10.0,
+    "eval_steps": 1000,
+    "out": "results/demo",
+    "ladder_levels": (),  # the aid ladder's evaluations do not fit the 5 minutes: `compare` runs it
+}
+#: ``--demo`` films the first seed of this learner walking, greedily, after the comparison.
+DEMO_GIF_ALGO = "tree-q"
+
 
 def runs_of(config: CompareConfig) -> list[PreparedRun]:
     """Every (env, algo, seed) run, checked; the learners first so that the slow ones start early.
