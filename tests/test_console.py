@@ -84,7 +84,7 @@ def test_cli_commands_print_no_c_chatter_and_no_v0_notice(tmp_path):
         [*cli, "train", "--algo", "hand-coded", "-n", "60", "-f", "logs", "--eval-steps", "0"],
         [*cli, "enjoy", "--algo", "hand-coded", "-f", "logs", "--video", str(tmp_path / "walk.gif")],
         [*cli, "compare", "--algos", "random", "--envs", "HumanoidWalk-v0", "--seeds", "1", "-n", "60",
-         "--eval-steps", "30", "--interval", "0.5", "-j", "1", "-o", "cmp"],
+         "--eval-steps", "30", "--interval", "0.5", "-j", "1", "-o", "cmp", "--ladder-levels", "none"],
     ]  # fmt: skip
     for command in commands:
         done = subprocess.run(command, capture_output=True, env=env, timeout=300, cwd=tmp_path, text=True)
