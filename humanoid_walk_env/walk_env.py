@@ -154,7 +154,8 @@ class HumanoidWalkEnv(gym.Env):
     | physics_hz | 240 | physics steps per second |
     | balance_assist | False | apply the torso's balance aid (``balance_assist.py``) |
     | physics_rate_contacts | True | count foot contacts after every physics step (False: once per control step) |
-    | assist_kp, assist_kd | 1500, 150 | the aid's roll/pitch stiffness and damping (yaw: 300, 30) |
+    | assist_kp, assist_kd | 1500, 150 | the aid's roll/pitch stiffness and damping |
+    | assist_kp_yaw, assist_kd_yaw | 300, 30 | the aid's yaw stiffness and damping (``set_assist`` scales them) |
     | pd_kp | None | pd servo stiffness, N m/rad: a number, one per joint or ``{name part: gain}`` (None: DEFAULT_KP) |
     | pd_kd | None | servo damping, N m s/rad, in the same forms; None: ``pd_kp / 10`` |
     | forward_reward_weight | 1.0 | weight of the forward velocity |
@@ -206,6 +207,8 @@ class HumanoidWalkEnv(gym.Env):
         physics_rate_contacts: bool = True,
         assist_kp: float = 1500.0,
         assist_kd: float = 150.0,
+        assist_kp_yaw: float = 300.0,
+        assist_kd_yaw: float = 30.0,
         pd_kp: float | Sequence[float] | Mapping[str, float] | None = None,
         pd_kd: float | Sequence[float] | Mapping[str, float] | None = None,
         forward_reward_weight: float = 1.0,
@@ -279,7 +282,7 @@ class HumanoidWalkEnv(gym.Env):
         self._assist: BalanceAssist | None = None
         self._assist_gains: tuple[float, float] | None = None  # set by set_assist
         if self.balance_assist:
-            self._assist = BalanceAssist(kp=assist_kp, kd=assist_kd)
+            self._assist = BalanceAssist(kp=assist_kp, kd=assist_kd, kp_yaw=assist_kp_yaw, kd_yaw=assist_kd_yaw)
             apply_aid = self._assist.hook(self._sim.client, self.body.body_id)
             if control == "torque":
                 # A TORQUE_CONTROL command lasts one stepSimulation call: resend it every physics step.

@@ -191,3 +191,20 @@ def test_a_pickled_env_keeps_the_aid_it_was_set_to():
     assert b["assist_torque"] == (0.0, 0.0, 0.0)  # the copy's own hook follows its set_assist
     env.close()
     copy.close()
+
+
+def test_the_constructor_builds_the_aid_set_assist_sets():
+    # A weaned agent's level, replayed from its config (enjoy): the same aid as set_assist gave in training.
+    built = HumanoidWalkEnv(balance_assist=True, assist_kp=400.0, assist_kd=40.0, assist_kp_yaw=80.0, assist_kd_yaw=8.0)
+    set_ = HumanoidWalkEnv(balance_assist=True)
+    set_.set_assist(400.0, 40.0)
+    for env in (built, set_):
+        env.reset(seed=3)
+    for _ in range(20):
+        a = built.step(np.zeros(17, dtype=np.float32))[4]
+        b = set_.step(np.zeros(17, dtype=np.float32))[4]
+        assert a["assist_torque"] == b["assist_torque"]
+    with pytest.raises(ValueError, match="kp_yaw"):
+        HumanoidWalkEnv(balance_assist=True, assist_kp_yaw=-1.0)
+    built.close()
+    set_.close()
