@@ -58,6 +58,8 @@ class BalancedGaitGains:
     :param stand_seconds: standing still at the start before the first step
     :param shift_seconds: then the weight shifts onto the first stance foot (the left) for this long
     :param shift_roll: torso roll during the weight shift (positive leans left)
+    :param double_seconds: after each swap the trailing leg stays down this long (double support)
+    :param push_off: its extra ankle_y (toe down) meanwhile
     :param swing_hip: sagittal swing-thigh world angle theta0 (negative: forward), states 0 and 1
     :param swing_hip_lateral: coronal swing-thigh world angle outward, states 0 and 1
     :param c_d: sagittal placement gain on the offset, rad/m
@@ -78,12 +80,16 @@ class BalancedGaitGains:
     :param kd_heading: heading damping through the stance hip_z's offset, N*m*s/rad
     :param swing_comp: share of the swing hip's servo torque the stance hip takes back (SIMBICON's
         tau_stance = -tau_torso - tau_swing), 0..1
+    :param use_hip_yaw: hold the heading with hip_z; False holds hip_z at 0 (the body as if it had no hip
+        yaw: what the joint buys is measured this way)
     :param kp: servo stiffness by joint-name part, N*m/rad (``env_kwargs`` gives it to the env)
     :param kd: servo damping by joint-name part, N*m*s/rad
     """
 
     swing_seconds: float = 0.15
     max_swing_seconds: float = 0.6
+    double_seconds: float = 0.0
+    push_off: float = 0.0
     stand_seconds: float = 0.2
     shift_seconds: float = 0.3
     shift_roll: float = 0.0
@@ -105,11 +111,16 @@ class BalancedGaitGains:
     k_heading: float = 1.0
     kd_heading: float = 10.0
     swing_comp: float = 0.0
+    use_hip_yaw: bool = True
     kp: Mapping[str, float] = dataclasses.field(default_factory=lambda: dict(SERVO_KP))
     kd: Mapping[str, float] = dataclasses.field(default_factory=lambda: dict(SERVO_KD))
 
     def __post_init__(self) -> None:
+        if not isinstance(self.use_hip_yaw, bool):
+            raise ValueError(f"BalancedGaitGains.use_hip_yaw must be True or False, got {self.use_hip_yaw!r}")
         for f in dataclasses.fields(self):
+            if f.name == "use_hip_yaw":
+                continue
             value = getattr(self, f.name)
             values = value.values() if isinstance(value, Mapping) else (value if isinstance(value, tuple) else (value,))
             for v in values:
@@ -118,7 +129,7 @@ class BalancedGaitGains:
         for name in ("swing_seconds", "max_swing_seconds"):
             if getattr(self, name) <= 0:
                 raise ValueError(f"BalancedGaitGains.{name} must be > 0, got {getattr(self, name)!r}")
-        for name in ("stand_seconds", "shift_seconds", "kd_torso", "kd_heading"):
+        for name in ("stand_seconds", "shift_seconds", "double_seconds", "kd_torso", "kd_heading"):
             if getattr(self, name) < 0:
                 raise ValueError(f"BalancedGaitGains.{name} must be >= 0, got {getattr(self, name)!r}")
         for name in ("swing_comp", "hip_damping_cancel"):
@@ -403,12 +414,22 @@ class BalancedGait:
             sagittal = g.swing_hip[k] + self.step_offset - g.c_d * d_fwd - g.c_v * (v_fwd - self.target_speed)
             lateral = outward * g.swing_hip_lateral[k] + self.step_offset_lateral + g.c_d_lateral * d_lat
             lateral += g.c_v_lateral * v_lat
-            self._swing_leg(targets, q, swing, sagittal, lateral, k, roll, pitch, heading_error)
+            if state_time < g.double_seconds:
+                # Double support: the trailing leg stays down and pushes off before it lifts.
+                name = _SIDES[swing]
+                targets[j[f"{name}_knee"]] = g.stance_knee
+                targets[j[f"{name}_ankle_y"]] = g.stance_knee + g.stance_ankle + g.push_off
+                targets[j[f"{name}_ankle_x"]] = 0.0
+            else:
+                self._swing_leg(targets, q, swing, sagittal, lateral, k, roll, pitch, heading_error)
             if g.swing_comp > 0.0:
                 name = _SIDES[swing]
                 tau_swing = self._kp[j[f"{name}_hip_y"]] * (targets[j[f"{name}_hip_y"]] - q[j[f"{name}_hip_y"]])
                 offsets[j[f"{_SIDES[stance]}_hip_y"]] -= g.swing_comp * tau_swing
 
+        if not g.use_hip_yaw:
+            targets[j["right_hip_z"]] = targets[j["left_hip_z"]] = 0.0
+            offsets[j["right_hip_z"]] = offsets[j["left_hip_z"]] = 0.0
         action = np.empty(2 * self._n, dtype=np.float32)
         action[: self._n] = np.clip((targets - self._mid) / self._half, -1.0, 1.0)
         action[self._n :] = np.clip(offsets / self._limits, -1.0, 1.0)
