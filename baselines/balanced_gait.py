@@ -43,9 +43,9 @@ _SIDES = ("right", "left")
 
 
 #: The env's servo gains the controller was tuned with, by joint-name part (N*m/rad, N*m*s/rad).
-SERVO_KP = {"hip_y": 900.0, "hip_x": 700.0, "hip_z": 300.0, "knee": 800.0, "ankle_y": 300.0, "ankle_x": 200.0,
+SERVO_KP = {"hip_y": 680.0, "hip_x": 528.9, "hip_z": 226.7, "knee": 871.2, "ankle_y": 218.4, "ankle_x": 145.6,
             "abdomen": 600.0, "shoulder": 100.0, "elbow": 60.0}  # fmt: skip
-SERVO_KD = {"hip_y": 60.0, "hip_x": 50.0, "hip_z": 20.0, "knee": 50.0, "ankle_y": 20.0, "ankle_x": 15.0,
+SERVO_KD = {"hip_y": 45.33, "hip_x": 37.78, "hip_z": 15.11, "knee": 54.45, "ankle_y": 14.56, "ankle_x": 10.92,
             "abdomen": 40.0, "shoulder": 10.0, "elbow": 6.0}  # fmt: skip
 
 
@@ -86,30 +86,30 @@ class BalancedGaitGains:
     :param kd: servo damping by joint-name part, N*m*s/rad
     """
 
-    swing_seconds: float = 0.15
+    swing_seconds: float = 0.103
     max_swing_seconds: float = 0.6
-    double_seconds: float = 0.0
+    double_seconds: float = 0.02793
     push_off: float = 0.0
     stand_seconds: float = 0.2
     shift_seconds: float = 0.3
     shift_roll: float = 0.0
     swing_hip: tuple[float, float] = (-0.55, -0.35)
-    swing_hip_lateral: tuple[float, float] = (0.0, 0.0)
-    c_d: float = 0.3
-    c_v: float = 0.2
-    c_d_lateral: float = 0.5
-    c_v_lateral: float = 0.2
+    swing_hip_lateral: tuple[float, float] = (-0.07478, -0.07803)
+    c_d: float = 0.1065
+    c_v: float = 0.1623
+    c_d_lateral: float = 0.5289
+    c_v_lateral: float = 0.216
     swing_knee: tuple[float, float] = (-1.1, -0.15)
-    stance_knee: float = -0.1
-    swing_ankle: tuple[float, float] = (-0.2, 0.0)
-    stance_ankle: float = 0.0
-    lean: float = 0.05
+    stance_knee: float = -0.1373
+    swing_ankle: tuple[float, float] = (-0.1385, -0.3294)
+    stance_ankle: float = 0.06131
+    lean: float = -0.06952
     lean_per_speed: float = 0.05
-    k_torso: float = 1.0
-    kd_torso: float = 30.0
-    hip_damping_cancel: float = 0.0
-    k_heading: float = 1.0
-    kd_heading: float = 10.0
+    k_torso: float = 1.067
+    kd_torso: float = 43.44
+    hip_damping_cancel: float = 0.4146
+    k_heading: float = 1.226
+    kd_heading: float = 13.88
     swing_comp: float = 0.0
     use_hip_yaw: bool = True
     kp: Mapping[str, float] = dataclasses.field(default_factory=lambda: dict(SERVO_KP))

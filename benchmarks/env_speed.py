@@ -25,7 +25,10 @@ import humanoid_walk_env  # noqa: F401  (registers the env ids)
 from humanoid_walk_env.body import MODELS, POSITION_GAIN, VELOCITY_GAIN, torque_limit
 
 
-def bare_loop_rate(control: str, steps: int, frame_skip: int = 4, physics_hz: float = 240.0) -> float:
+def bare_loop_rate(
+    control: str, steps: int, frame_skip: int = 4, physics_hz: float = 240.0, env_id: str = "HumanoidWalk-v0"
+) -> float:
+    model = gym.spec(env_id).kwargs.get("model", "humanoid17")
     cid = pybullet.connect(pybullet.DIRECT)
     pybullet.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=cid)
     pybullet.setGravity(0, 0, -9.81, physicsClientId=cid)
@@ -33,7 +36,7 @@ def bare_loop_rate(control: str, steps: int, frame_skip: int = 4, physics_hz: fl
         fixedTimeStep=frame_skip / physics_hz, numSubSteps=frame_skip, physicsClientId=cid
     )
     plane = pybullet.loadURDF("plane.urdf", physicsClientId=cid)
-    body = pybullet.loadMJCF(MODELS["humanoid17"], physicsClientId=cid)[0]
+    body = pybullet.loadMJCF(MODELS[model], physicsClientId=cid)[0]
     ids, names, mids = [], [], []
     for j in range(pybullet.getNumJoints(body, physicsClientId=cid)):
         info = pybullet.getJointInfo(body, j, physicsClientId=cid)
@@ -47,11 +50,9 @@ def bare_loop_rate(control: str, steps: int, frame_skip: int = 4, physics_hz: fl
             right = j
     n = len(ids)
     forces = [torque_limit(name) for name in names]
-    start_z = gym.make("HumanoidWalk-v0").unwrapped.body.start_position[2]
+    start_z = gym.make(env_id).unwrapped.body.start_position[2]
     pybullet.resetBasePositionAndOrientation(body, (0, 0, start_z), (0, 0, 0, 1), physicsClientId=cid)
-    pybullet.setJointMotorControlArray(
-        body, ids, pybullet.VELOCITY_CONTROL, forces=[0.0] * n, physicsClientId=cid
-    )
+    pybullet.setJointMotorControlArray(body, ids, pybullet.VELOCITY_CONTROL, forces=[0.0] * n, physicsClientId=cid)
     start = pybullet.saveState(physicsClientId=cid)
     targets = mids
     t0 = time.perf_counter()
@@ -230,19 +231,23 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--steps", type=int, default=3000)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument(
+        "--env", default="HumanoidWalk-v0", help="the id of the position and torque rows (v1: its body)"
+    )
     args = parser.parse_args()
-    print(f"control steps/s, best of {args.repeats} runs of {args.steps} steps (frame skip 4, 240 Hz)")
+    env_id = args.env
+    print(f"{env_id}: control steps/s, best of {args.repeats} runs of {args.steps} steps (frame skip 4, 240 Hz)")
     for control in ("position", "torque"):
         # Interleaved rounds, best of each: a load that comes and goes hits all three alike.
         # "one call": physics_rate_contacts=False, the bare loop's stepping (one stepSimulation per control
         # step, contacts read once); the default counts the foot contacts after every physics step.
         bare = plain = one_call = aided = 0.0
         for _ in range(args.repeats):
-            bare = max(bare, bare_loop_rate(control, args.steps))
-            plain = max(plain, env_rate(gym.make("HumanoidWalk-v0", control=control).unwrapped, args.steps))
-            fast_env = gym.make("HumanoidWalk-v0", control=control, physics_rate_contacts=False).unwrapped
+            bare = max(bare, bare_loop_rate(control, args.steps, env_id=env_id))
+            plain = max(plain, env_rate(gym.make(env_id, control=control).unwrapped, args.steps))
+            fast_env = gym.make(env_id, control=control, physics_rate_contacts=False).unwrapped
             one_call = max(one_call, env_rate(fast_env, args.steps))
-            aided_env = gym.make("HumanoidWalk-v0", control=control, balance_assist=True).unwrapped
+            aided_env = gym.make(env_id, control=control, balance_assist=True).unwrapped
             aided = max(aided, env_rate(aided_env, args.steps))
         print(f"{control:9s} bare loop {bare:7.0f} | env {plain:7.0f} ({plain / bare:.2f} of bare)"
               f" | env, one call {one_call:7.0f} ({one_call / bare:.2f})"
