@@ -1,0 +1,48 @@
+algo: dqn
+env_id: HumanoidWalk-v1
+policy: MlpPolicy
+n_timesteps: 3000.0
+env_wrapper:
+- baselines.gait_commands.wrap_gait_commands:
+    controller: balanced
+    decision_interval: 10
+env_kwargs:
+  balance_assist: false
+  control: pd
+  pd_kp:
+    hip_y: 900.0
+    hip_x: 700.0
+    hip_z: 300.0
+    knee: 800.0
+    ankle_y: 300.0
+    ankle_x: 200.0
+    abdomen: 600.0
+    shoulder: 100.0
+    elbow: 60.0
+  pd_kd:
+    hip_y: 60.0
+    hip_x: 50.0
+    hip_z: 20.0
+    knee: 50.0
+    ankle_y: 20.0
+    ankle_x: 15.0
+    abdomen: 40.0
+    shoulder: 10.0
+    elbow: 6.0
+  healthy_reward: 1.0
+n_envs: 1
+learning_rate: 0.001
+buffer_size: 20000
+learning_starts: 300
+batch_size: 64
+gamma: 0.9
+train_freq: 4
+gradient_steps: 1
+target_update_interval: 250
+exploration_fraction: 0.3
+exploration_initial_eps: 0.3
+exploration_final_eps: 0.02
+policy_kwargs:
+  net_arch:
+  - 64
+  - 64

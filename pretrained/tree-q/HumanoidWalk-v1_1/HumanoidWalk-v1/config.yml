@@ -1,0 +1,43 @@
+algo: tree-q
+env_id: HumanoidWalk-v1
+policy: TreeQPolicy
+n_timesteps: 3000.0
+env_wrapper:
+- baselines.gait_commands.wrap_gait_commands:
+    controller: balanced
+    decision_interval: 10
+env_kwargs:
+  balance_assist: false
+  control: pd
+  pd_kp:
+    hip_y: 900.0
+    hip_x: 700.0
+    hip_z: 300.0
+    knee: 800.0
+    ankle_y: 300.0
+    ankle_x: 200.0
+    abdomen: 600.0
+    shoulder: 100.0
+    elbow: 60.0
+  pd_kd:
+    hip_y: 60.0
+    hip_x: 50.0
+    hip_z: 20.0
+    knee: 50.0
+    ankle_y: 20.0
+    ankle_x: 15.0
+    abdomen: 40.0
+    shoulder: 10.0
+    elbow: 6.0
+  healthy_reward: 1.0
+n_envs: 1
+learning_rate: 0.1
+gamma: 0.9
+n_step: 4
+exploration_initial_eps: 0.3
+exploration_final_eps: 0.02
+exploration_fraction: 0.5
+min_samples_split: 20
+min_samples_leaf: 5
+max_leaves: 50
+inherit_q: true

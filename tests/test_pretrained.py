@@ -1,0 +1,55 @@
+"""The shipped walkers in ``pretrained/<algo>/<env>_<n>/`` (rl-zoo layout): small, without buffers, with
+their config, trained with no aid, and ``humanoid-walk enjoy -f pretrained`` plays them."""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import re
+import subprocess
+import sys
+import zipfile
+
+import pytest
+import yaml
+
+ROOT = pathlib.Path(__file__).parent.parent
+PRETRAINED = ROOT / "pretrained"
+CLI = str(pathlib.Path(sys.executable).parent / "humanoid-walk")
+RUNS = sorted(p for p in PRETRAINED.glob("*/*_*") if p.is_dir())
+
+
+def run_of(run_dir: pathlib.Path) -> tuple[str, str, int]:
+    env_id, _, exp_id = run_dir.name.rpartition("_")
+    return run_dir.parent.name, env_id, int(exp_id)
+
+
+def test_walkers_are_shipped():
+    assert RUNS, "pretrained/ ships no model"
+    assert any(run_of(r)[1].endswith("-v1") for r in RUNS)
+
+
+@pytest.mark.parametrize("run_dir", RUNS, ids=[f"{a}/{e}_{n}" for a, e, n in map(run_of, RUNS)])
+def test_a_shipped_model_is_small_bufferless_unaided_and_configured(run_dir):
+    algo, env_id, _ = run_of(run_dir)
+    model = run_dir / f"{env_id}.zip"
+    assert model.stat().st_size <= 1_000_000
+    with zipfile.ZipFile(model) as archive:
+        assert not [name for name in archive.namelist() if "buffer" in name]
+    config = yaml.safe_load((run_dir / env_id / "config.yml").read_text())
+    assert config["algo"] == algo and config["env_id"] == env_id
+    assert config["env_kwargs"].get("balance_assist") is False  # walkers with no aid only
+
+
+@pytest.mark.parametrize("run_dir", RUNS[:1], ids=[f"{a}/{e}_{n}" for a, e, n in map(run_of, RUNS[:1])])
+def test_enjoy_plays_a_shipped_model(run_dir):
+    algo, env_id, exp_id = run_of(run_dir)
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    done = subprocess.run(
+        [CLI, "enjoy", "--algo", algo, "--env", env_id, "-f", str(PRETRAINED), "--exp-id", str(exp_id)],
+        env=env, capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr[-3000:]
+    match = re.search(r"episode 0: distance (-?[\d.]+) m, velocity (-?[\d.]+) m/s, (\d+) steps", done.stdout)
+    assert match, done.stdout
+    assert float(match.group(1)) > 5.0  # it walks, with no aid
