@@ -53,6 +53,7 @@ SERVO_KD = {"hip_y": 45.33, "hip_x": 37.78, "hip_z": 15.11, "knee": 54.45, "ankl
 class BalancedGaitGains:
     """Every setting of :class:`BalancedGait` (radians, seconds, metres, N*m unless said otherwise).
 
+    :param default_speed: the target speed (m/s) when ``BalancedGait`` is given none
     :param swing_seconds: duration of swing state 0 (knee lifting)
     :param max_swing_seconds: a swing ends by this time even without contact
     :param stand_seconds: standing still at the start before the first step
@@ -86,6 +87,7 @@ class BalancedGaitGains:
     :param kd: servo damping by joint-name part, N*m*s/rad
     """
 
+    default_speed: float = 1.0
     swing_seconds: float = 0.103
     max_swing_seconds: float = 0.6
     double_seconds: float = 0.02793
@@ -126,7 +128,7 @@ class BalancedGaitGains:
             for v in values:
                 if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                     raise ValueError(f"BalancedGaitGains.{f.name} must hold finite numbers, got {value!r}")
-        for name in ("swing_seconds", "max_swing_seconds"):
+        for name in ("swing_seconds", "max_swing_seconds", "default_speed"):
             if getattr(self, name) <= 0:
                 raise ValueError(f"BalancedGaitGains.{name} must be > 0, got {getattr(self, name)!r}")
         for name in ("stand_seconds", "shift_seconds", "double_seconds", "kd_torso", "kd_heading"):
@@ -138,6 +140,33 @@ class BalancedGaitGains:
         for name in ("kp", "kd"):
             if any(v < 0 for v in getattr(self, name).values()):
                 raise ValueError(f"BalancedGaitGains.{name} must be >= 0, got {getattr(self, name)!r}")
+
+
+    @classmethod
+    def for_friction(cls, friction: float) -> BalancedGaitGains:
+        """The tuned settings for a ground: :data:`SLIPPERY_GAINS` below a contact friction of 0.5
+        (``HumanoidWalkSlippery-v1``, 0.1), the defaults above it (``HumanoidWalk-v1``, 1.0).
+
+        :param friction: the ground's friction coefficient (the env's ``ground_friction``)
+        """
+        return SLIPPERY_GAINS if friction < 0.5 else cls()
+
+
+#: Settings tuned on friction 0.1 (a local search from the defaults, seeds 0-2 of HumanoidWalkSlippery-v1):
+#: slower (0.5 m/s), shorter swings, a backward lean, stronger lateral placement. Every field is written
+#: out, so a change of the defaults leaves it as measured.
+SLIPPERY_GAINS = BalancedGaitGains(
+    default_speed=0.5, swing_seconds=0.103, max_swing_seconds=0.4271, double_seconds=0.02793, push_off=0.0,
+    stand_seconds=0.2, shift_seconds=0.3, shift_roll=0.0, swing_hip=(-0.55, -0.35),
+    swing_hip_lateral=(-0.07478, -0.07803), c_d=0.1065, c_v=0.1312, c_d_lateral=0.6971, c_v_lateral=0.3138,
+    swing_knee=(-1.1, -0.15), stance_knee=-0.1373, swing_ankle=(0.002912, -0.503), stance_ankle=0.06131,
+    lean=-0.1448, lean_per_speed=0.05, k_torso=1.067, kd_torso=43.44, hip_damping_cancel=0.3514,
+    k_heading=1.196, kd_heading=14.51, swing_comp=0.0, use_hip_yaw=True,
+    kp={"hip_y": 680.0, "hip_x": 528.9, "hip_z": 226.7, "knee": 871.2, "ankle_y": 218.4, "ankle_x": 145.6,
+        "abdomen": 600.0, "shoulder": 100.0, "elbow": 60.0},
+    kd={"hip_y": 45.33, "hip_x": 37.78, "hip_z": 15.11, "knee": 54.45, "ankle_y": 14.56, "ankle_x": 10.92,
+        "abdomen": 40.0, "shoulder": 10.0, "elbow": 6.0},
+)  # fmt: skip
 
 
 # ------------------------------------------------------------------------------------------ kinematics
@@ -201,8 +230,10 @@ class BalancedGait:
 
     :param env: the env it acts in (HumanoidWalkEnv in ``control="pd"`` with the humanoid17_v1 body, wrapped
         or not, or a VecEnv of them)
-    :param gains: every setting (:class:`BalancedGaitGains`)
-    :param target_speed: forward speed to walk at, m/s (> 0); also settable per step (``set_command``)
+    :param gains: every setting (:class:`BalancedGaitGains`); None: the tuned ones for the env's ground
+        (:meth:`BalancedGaitGains.for_friction`)
+    :param target_speed: forward speed to walk at, m/s (> 0); also settable per step (``set_command``);
+        None: the gains' ``default_speed``
     :param heading: direction to walk in, rad (0: +x)
     """
 
@@ -214,13 +245,13 @@ class BalancedGait:
         self,
         env: gym.Env | VecEnv,
         gains: BalancedGaitGains | None = None,
-        target_speed: float = 1.0,
+        target_speed: float | None = None,
         heading: float = 0.0,
     ) -> None:
-        self.gains = gains if gains is not None else BalancedGaitGains()
+        read = _reader(env)
+        self.gains = gains if gains is not None else BalancedGaitGains.for_friction(float(read("ground_friction")))
         if not isinstance(self.gains, BalancedGaitGains):
             raise ValueError(f"gains must be a BalancedGaitGains, got {type(self.gains).__name__}")
-        read = _reader(env)
         control = read("control")
         if control != "pd":
             raise ValueError(
@@ -251,7 +282,15 @@ class BalancedGait:
         self.heading = 0.0
         self.step_offset = 0.0
         self.step_offset_lateral = 0.0
-        self.set_command({"target_speed": target_speed, "heading": heading})
+        speed = self.gains.default_speed if target_speed is None else target_speed
+        self.set_command({"target_speed": speed, "heading": heading})
+        env_kp, env_kd = read("pd_kp"), read("pd_kd")
+        if not (np.allclose(env_kp, self._kp) and np.allclose(env_kd, self._kd)):
+            warnings.warn(
+                "the env's servo gains (pd_kp, pd_kd) differ from the gains' kp, kd, with which the controller was "
+                "tuned: make the env with BalancedGait.env_kwargs(gains)",
+                stacklevel=2,
+            )
         self._own_state: np.ndarray | None = None
         self._warned = False
 

@@ -255,6 +255,8 @@ class HumanoidWalkEnv(gym.Env):
         except ValueError:
             self._sim.close()
             raise
+        #: The pd servos' gains per joint (N*m/rad, N*m*s/rad); they act only with control="pd".
+        self.pd_kp, self.pd_kd = kp, kd
         self._servos: PDServos | None = None
         if control == "pd":
             self._servos = PDServos(

@@ -91,3 +91,13 @@ def test_commands_steer_it_and_bad_ones_raise():
     ):
         with pytest.raises(ValueError, match=name):
             gait.set_command(bad)
+
+
+def test_one_controller_serves_both_grounds_with_settings_chosen_by_friction():
+    from baselines.balanced_gait import SLIPPERY_GAINS
+
+    slippery = BalancedGait(gym.make("HumanoidWalkSlippery-v1", **BalancedGait.env_kwargs(SLIPPERY_GAINS)))
+    assert slippery.gains is SLIPPERY_GAINS and slippery.target_speed == SLIPPERY_GAINS.default_speed
+    assert BalancedGait(gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())).gains == BalancedGaitGains()
+    with pytest.warns(UserWarning, match="servo gains"):
+        BalancedGait(gym.make("HumanoidWalk-v1", control="pd"))  # the env's default servos, not the tuned ones
