@@ -5,7 +5,7 @@ policy's evaluation (velocity, distance per episode, episode length, falls), the
 ``--agent random`` measures the random actor the same way.
 
     python examples/tree_q_humanoid.py --env HumanoidWalk-v0 --steps 100000 --seed 0
-    python examples/tree_q_humanoid.py --paper          # inherit_q=False, n_step=1
+    python examples/tree_q_humanoid.py --paper          # the paper's agent: PAPER_SETTINGS over the entry
     python examples/tree_q_humanoid.py --agent random
 """
 
@@ -25,6 +25,7 @@ from baselines.random_agent import RandomAgent
 from humanoid_walk_env.metrics import WalkingMetricsCallback, run_policy
 from humanoid_walk_env.wrappers import PostureActions
 from tree_agents import PartitionTreeQ
+from tree_agents.tree_q import PAPER_SETTINGS
 from tree_agents.tree_q.hyperparams import tree_q_hyperparams
 
 
@@ -55,7 +56,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--no-balance-assist", action="store_true")
     parser.add_argument("--decision-interval", type=int, default=5)
-    parser.add_argument("--paper", action="store_true", help="the paper's agent: inherit_q=False, n_step=1")
+    parser.add_argument("--paper", action="store_true", help="the paper's agent (tree_agents.tree_q.PAPER_SETTINGS)")
     parser.add_argument("--inherit-q", choices=["true", "false"], default=None)
     parser.add_argument("--n-step", type=int, default=None)
     parser.add_argument("--criterion", choices=["std", "variance"], default=None)
@@ -78,7 +79,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     else:
         kwargs = tree_q_hyperparams(args.env)
         if args.paper:
-            kwargs.update(inherit_q=False, n_step=1)
+            kwargs.update(PAPER_SETTINGS)  # the paper's learning rule, the entry's task settings
         if args.inherit_q is not None:
             kwargs["inherit_q"] = args.inherit_q == "true"
         if args.n_step is not None:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import csv
 import pathlib
-from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -23,9 +22,10 @@ from tree_agents.partition_tree import GrowthRule
 from tree_agents.tree_q import TreeQTable
 from tree_agents.tree_q.hyperparams import tree_q_hyperparams
 
-# Settings that learn CartPole within a CI budget (measured over seeds 0-3 before being fixed here).
-CARTPOLE_KWARGS: dict[str, Any] = dict(min_samples_leaf=5, n_step=4, max_leaves=512)
-CARTPOLE_STEPS = 20_000
+# The defaults learn CartPole in a test-sized budget: 10,000 steps give greedy returns of 210, 362
+# and 158 on seeds 0, 1, 2 (random: about 22); docs/tree_agent.md reports the margin asserted here.
+CARTPOLE_STEPS = 10_000
+CARTPOLE_MARGIN = 150.0
 
 
 class _Countdown(gym.Env):
@@ -67,18 +67,21 @@ def _random_score(n_episodes: int = 30) -> float:
     return float(np.mean(returns))
 
 
-def test_learns_cartpole_clearly_better_than_random() -> None:
+def test_defaults_learn_cartpole_far_above_random() -> None:
     random_score = _random_score()
-    model = PartitionTreeQ("TreeQPolicy", "CartPole-v1", seed=0, **CARTPOLE_KWARGS)
+    model = PartitionTreeQ("TreeQPolicy", "CartPole-v1", seed=0)
     model.learn(CARTPOLE_STEPS)
-    trained, _ = evaluate_policy(model, Monitor(gym.make("CartPole-v1")), n_eval_episodes=10)
+    eval_env = Monitor(gym.make("CartPole-v1"))
+    eval_env.reset(seed=123)
+    trained, _ = evaluate_policy(model, eval_env, n_eval_episodes=10)
     assert model.table is not None and model.table.n_leaves > 1
-    assert trained > 3 * random_score, (trained, random_score)
+    assert random_score < 30 and trained > CARTPOLE_MARGIN, (trained, random_score)
 
 
 @pytest.mark.parametrize("n_step", [1, 3])
 def test_bootstraps_on_truncation_not_on_termination(n_step: int) -> None:
-    gamma, kw = 0.9, dict(learning_rate=0.05, exploration_initial_eps=0.0, exploration_final_eps=0.0)
+    # Without replay, whose extra steps on the one state would only add noise to the fixed point.
+    gamma, kw = 0.9, dict(learning_rate=0.05, exploration_initial_eps=0.0, exploration_final_eps=0.0, replay_size=0)
     truncated = PartitionTreeQ("TreeQPolicy", TimeLimit(_Countdown(3, False), 3), gamma=gamma, n_step=n_step, **kw)
     truncated.learn(2000)
     terminated = PartitionTreeQ("TreeQPolicy", _Countdown(3, True), gamma=gamma, n_step=n_step, **kw)
@@ -95,7 +98,7 @@ def test_bootstraps_on_truncation_not_on_termination(n_step: int) -> None:
 
 
 def test_save_load_gives_identical_actions(tmp_path: pathlib.Path) -> None:
-    model = PartitionTreeQ("TreeQPolicy", "CartPole-v1", seed=1, **CARTPOLE_KWARGS)
+    model = PartitionTreeQ("TreeQPolicy", "CartPole-v1", seed=1)
     model.learn(3000)
     path = tmp_path / "tree_q.zip"
     model.save(path)
@@ -236,10 +239,11 @@ def test_load_rejects_corrupt_and_foreign_files(tmp_path: pathlib.Path) -> None:
 
 
 def test_zoo_hyperparams_are_valid_model_arguments() -> None:
-    for env_id in ("HumanoidWalk-v0", "HumanoidWalkSlippery-v0", "CartPole-v1"):
+    for env_id in ("HumanoidWalk-v0", "HumanoidWalkSlippery-v0"):
         kwargs = tree_q_hyperparams(env_id)
         assert "n_timesteps" not in kwargs and "policy" not in kwargs
         PartitionTreeQ("TreeQPolicy", "CartPole-v1", **kwargs)  # every key is an accepted argument
-    assert tree_q_hyperparams("CartPole-v1") == {**CARTPOLE_KWARGS}
+    with pytest.raises(ValueError, match="env_id"):
+        tree_q_hyperparams("CartPole-v1")  # the defaults are CartPole's: no entry of its own
     with pytest.raises(ValueError, match="env_id"):
         tree_q_hyperparams("NoSuchEnv-v0")

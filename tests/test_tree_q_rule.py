@@ -185,3 +185,4 @@ def test_held_exploration_repeats_the_random_action() -> None:
     assert np.mean(actions[1:] != actions[:-1]) < 0.35
     with pytest.raises(ValueError, match="exploration_hold"):
         PartitionTreeQ("TreeQPolicy", "CartPole-v1", exploration_hold=0.5)
+

@@ -1,7 +1,21 @@
 # PartitionTreeQ hyperparameters in rl-baselines3-zoo's format (one entry per env id).
-# n_timesteps counts agent decisions; with PostureActions(decision_interval=5) each is 5 control
-# steps, so 20,000 decisions = 100,000 control steps (the prototype's budget in findings.md).
-# The paper's agent is the same entry with inherit_q: false and n_step: 1.
+#
+# The class defaults are the general agent (n_step 8, min_samples_leaf 5, split_prior 5, replay of
+# 10,000 transitions with 4 replayed per step, max_leaves 512; docs/tree_agent.md): CartPole-v1,
+# MountainCar-v0 and Acrobot-v1 need no entry. An entry says only what its task needs beyond them:
+#
+# HumanoidWalk-v0 / HumanoidWalkSlippery-v0:
+# - env_wrapper, env_kwargs: the task, not the learner: the 5 rate-limited postures (one decision
+#   every 5 control steps) and the balance aid the paper's agent had (kp 1500 N m). Without the aid
+#   nothing walks (docs/tree_agent.md).
+# - gamma 0.9: the walking reward is dense (forward velocity every control step) and a decision lasts
+#   5 control steps; 0.9 is the prototype's measured choice (findings.md).
+# - exploration from 0.3 (not 1.0) down to 0.02 over half the run: at epsilon 1 the posture sequence is
+#   noise and the walker stands still, so early data says nothing of walking; measured in the prototype.
+# - max_leaves 200: 48 observation dimensions; 200 states bound the memory (200 x 5 actions x 40
+#   examples x 48 floats, plus the replay) and the measured runs grow 50-130.
+# n_timesteps counts agent decisions: 20,000 decisions x 5 = 100,000 control steps.
+# The paper's agent: --hyperparams preset:paper (tree_agents.tree_q.presets.PAPER_SETTINGS).
 HumanoidWalk-v0: &humanoid
   n_timesteps: !!float 2e4
   policy: 'TreeQPolicy'
@@ -10,16 +24,11 @@ HumanoidWalk-v0: &humanoid
         decision_interval: 5
   env_kwargs:
     balance_assist: true
-  learning_rate: 0.1
   gamma: 0.9
-  n_step: 4
   exploration_initial_eps: 0.3
   exploration_final_eps: 0.02
   exploration_fraction: 0.5
-  min_samples_split: 20
-  min_samples_leaf: 5
   max_leaves: 200
-  inherit_q: true
 
 HumanoidWalkSlippery-v0:
   <<: *humanoid
@@ -44,13 +53,11 @@ HumanoidWalk-v1: &humanoid_v1
     # costs the learner only the few decisions its discount sees.
     healthy_reward: 1.0
   max_leaves: 50
+  # The learning rule these v1 runs were measured with (docs/learners_unaided.md), from before the
+  # class defaults changed (issue 12): kept so their figures stay reproducible.
+  n_step: 4
+  split_prior: 0.0
+  replay_size: 0
 
 HumanoidWalkSlippery-v1:
   <<: *humanoid_v1
-
-CartPole-v1:
-  n_timesteps: !!float 2e4
-  policy: 'TreeQPolicy'
-  n_step: 4
-  min_samples_leaf: 5
-  max_leaves: 512
