@@ -186,3 +186,9 @@ def test_held_exploration_repeats_the_random_action() -> None:
     with pytest.raises(ValueError, match="exploration_hold"):
         PartitionTreeQ("TreeQPolicy", "CartPole-v1", exploration_hold=0.5)
 
+
+def test_replayed_rows_on_one_cell_do_not_overshoot() -> None:
+    table = TreeQTable(1, 1, GrowthRule(min_samples_split=20), buffer_size=40)
+    # 50 rows on the one (leaf, action) at alpha 0.1: summed steps would move it 5x past the target.
+    table.update_batch(np.zeros((50, 1)), np.zeros(50, dtype=np.int64), np.full(50, 10.0), alpha=0.1)
+    assert table.q[0, 0] == pytest.approx(10.0 * (1 - 0.9**50))

@@ -145,6 +145,10 @@ class TreeQTable:
     def update_batch(self, obs: np.ndarray, actions: np.ndarray, targets: np.ndarray, alpha: float) -> np.ndarray:
         """Q-learning steps for a batch (replayed transitions): no examples stored, no splits.
 
+        k rows of the batch on the same (leaf, action) move it as k sequential steps toward their
+        mean target would, by ``1 - (1 - alpha)^k`` of the way: summing k steps of ``alpha`` instead
+        would overshoot once ``k * alpha > 1`` (a young tree, where most rows share a leaf).
+
         :param obs: shape (n, n_features)
         :param actions: shape (n,)
         :param targets: shape (n,)
@@ -153,8 +157,11 @@ class TreeQTable:
         """
         leaves = self.tree.apply(obs)
         td = targets - self.q[leaves, actions]
-        # add.at: two rows of the batch in the same (leaf, action) both count.
-        np.add.at(self.q, (leaves, actions), alpha * td)
+        cells, inverse, counts = np.unique(leaves * self.n_actions + actions, return_inverse=True, return_counts=True)
+        mean_td = np.bincount(inverse, weights=td, minlength=len(cells)) / counts
+        step = 1.0 - (1.0 - alpha) ** counts
+        flat = self.q.reshape(-1)  # a view: q is C-contiguous (n_leaves, n_actions)
+        flat[cells] += step * mean_td
         return td
 
     def _refresh(self, group: int) -> None:
