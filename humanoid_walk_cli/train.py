@@ -297,7 +297,9 @@ def execute(
             callback = WalkingMetricsCallback(interval_seconds=config.interval_seconds)
             callbacks: list[Any] = [callback]
             if run.settings.assist_curriculum is not None:
-                curriculum = make_curriculum(run.settings.assist_curriculum)
+                # Each level's walker is kept: the last model may have lost its walk at a level it could not learn.
+                kwargs = {"save_path": str(run.run_dir / "curriculum"), **run.settings.assist_curriculum}
+                curriculum = make_curriculum(kwargs)
                 callbacks.append(curriculum)
             if config.save_freq > 0:
                 callbacks.append(

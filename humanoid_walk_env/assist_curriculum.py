@@ -84,7 +84,11 @@ class AssistCurriculum(BaseCallback):
     :param floor: kp (N*m) below which the aid goes to 0
     :param kd_ratio: kd = kd_ratio * kp
     :param patience: control steps at a level before a collapse may raise the aid (0: never raise)
-    :param collapse_length: a window mean length (control steps) below this after ``patience`` is a collapse
+    :param collapse_length: a window mean length (control steps) below this after ``patience`` is a collapse;
+        None: ``min_episode_length`` (any level it does not cope with within ``patience`` is given up)
+    :param save_path: a folder where the model is saved each time a level's criterion is met, as
+        ``assist_kp_<kp>.zip`` (the agent that walked at that level; the lowest one is the weaned agent),
+        or None
     :param exploration_boost: epsilon the agent's ``exploration_schedule`` is raised to after each lowering
         (fading over ``boost_steps``); 0: none. Agents without a schedule (PPO) ignore it.
     :param boost_steps: agent steps over which the boost fades
@@ -101,7 +105,8 @@ class AssistCurriculum(BaseCallback):
         floor: float = 50.0,
         kd_ratio: float = 0.1,
         patience: int = 30_000,
-        collapse_length: float = 150.0,
+        collapse_length: float | None = None,
+        save_path: str | None = None,
         exploration_boost: float = 0.0,
         boost_steps: int = 5_000,
         verbose: int = 0,
@@ -119,7 +124,10 @@ class AssistCurriculum(BaseCallback):
         if isinstance(patience, bool) or not isinstance(patience, (int, np.integer)) or patience < 0:
             raise ValueError(f"patience must be an integer >= 0, got {patience!r}")
         self.patience = int(patience)
-        self.collapse_length = _check_number("collapse_length", collapse_length)
+        self.collapse_length = (
+            self.min_episode_length if collapse_length is None else _check_number("collapse_length", collapse_length)
+        )
+        self.save_path = save_path
         self.exploration_boost = _check_fraction("exploration_boost", exploration_boost, False, False)
         if isinstance(boost_steps, bool) or not isinstance(boost_steps, (int, np.integer)) or boost_steps < 1:
             raise ValueError(f"boost_steps must be an integer >= 1, got {boost_steps!r}")
@@ -214,6 +222,8 @@ class AssistCurriculum(BaseCallback):
             and velocity >= self.min_velocity
             and (self.velocity_fraction == 0.0 or velocity >= self.velocity_fraction * s["best_velocity"])
         )
+        if met:
+            self._save_walker()
         if met and s["kp"] > 0.0:
             s["lowest_met_kp"] = min(s["lowest_met_kp"], s["kp"])
             lower = s["kp"] * self.factor
@@ -226,6 +236,16 @@ class AssistCurriculum(BaseCallback):
             higher = s["kp"] / self.factor if s["kp"] > 0.0 else self.floor
             higher = min(max(higher, self.floor), s["start_kp"])
             self._change(higher, max(s["stage"] - 1, 0), "raised (collapse)")
+
+    def _save_walker(self) -> None:
+        if self.save_path is None:
+            return
+        import pathlib
+
+        folder = pathlib.Path(self.save_path)
+        folder.mkdir(parents=True, exist_ok=True)
+        self._save_state()
+        self.model.save(str(folder / f"assist_kp_{self.kp:.0f}.zip"))
 
     def _change(self, kp: float, stage: int, why: str) -> None:
         s = self.state

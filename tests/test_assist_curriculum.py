@@ -29,9 +29,9 @@ def _ppo(venv) -> PPO:
     return PPO("MlpPolicy", venv, n_steps=64, batch_size=32, n_epochs=1, seed=0, device="cpu")
 
 
-def test_lowers_by_its_factor_when_the_criterion_holds_and_goes_to_zero_below_the_floor():
+def test_lowers_by_its_factor_when_the_criterion_holds_and_goes_to_zero_below_the_floor(tmp_path):
     venv = DummyVecEnv([_short_env])
-    curriculum = AssistCurriculum(factor=0.5, floor=200.0, **ALWAYS)
+    curriculum = AssistCurriculum(factor=0.5, floor=200.0, save_path=str(tmp_path), **ALWAYS)
     model = _ppo(venv)
     model.learn(64 * 3, callback=curriculum)
     kps = [kp for _, kp in curriculum.state["history"]]
@@ -41,6 +41,10 @@ def test_lowers_by_its_factor_when_the_criterion_holds_and_goes_to_zero_below_th
     assert curriculum.lowest_kp == 0.0
     assert venv.get_attr("assist_kp") == [curriculum.kp]
     assert venv.get_attr("assist_kd") == [curriculum.kp * 0.1]
+    # The walker of every level it met is kept, with the curriculum's state at that moment.
+    assert {p.name for p in tmp_path.iterdir()} >= {"assist_kp_1500.zip", "assist_kp_750.zip", "assist_kp_0.zip"}
+    kept = PPO.load(tmp_path / "assist_kp_750.zip", device="cpu")
+    assert getattr(kept, STATE_ATTRIBUTE)["kp"] == 750.0
     venv.close()
 
 
