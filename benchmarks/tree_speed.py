@@ -126,7 +126,9 @@ def bench_training(decisions: int, n_envs_list: tuple[int, ...] = (1, 2, 4)) -> 
     print(f"{'':<36} {'decisions/s':>12} {'ms/decision':>12} {'vs DQN':>8}")
     for name, per in rows:
         print(f"{name:<36} {1 / per:>12.1f} {per * 1e3:>12.2f} {dqn_time / per:>7.2f}x")
-    print(f"(tree leaves after each run: {leaves}; {os.cpu_count()} CPUs, shared)")
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    # Several envs only help when there are free cores to step them on: say how busy the machine was.
+    print(f"(tree leaves after each run: {leaves}; {os.cpu_count()} CPUs, load average {load})")
     bench_agent_cost(make_posture_env, decisions)
 
 

@@ -13,7 +13,11 @@
 # - exploration from 0.3 (not 1.0) down to 0.02 over half the run: at epsilon 1 the posture sequence is
 #   noise and the walker stands still, so early data says nothing of walking; measured in the prototype.
 # - max_leaves 200: 48 observation dimensions; 200 states bound the memory (200 x 5 actions x 40
-#   examples x 48 floats, plus the replay) and the measured runs grow 50-130.
+#   examples x 48 floats) and the measured runs grow 50-130.
+# - n_step 4, split_prior 0, no replay: the rule the humanoid was measured best with. The general
+#   defaults (n_step 8, split_prior 5, replay) walk slower here: greedy 0.82 and 0.88 m/s after 100k
+#   control steps (seeds 0, 1) against 1.36 and 0.96 with these (docs/tree_agent.md). The v1 entries
+#   below inherit them too (docs/learners_unaided.md was measured with them).
 # n_timesteps counts agent decisions: 20,000 decisions x 5 = 100,000 control steps.
 # The paper's agent: --hyperparams preset:paper (tree_agents.tree_q.presets.PAPER_SETTINGS).
 HumanoidWalk-v0: &humanoid
@@ -29,6 +33,9 @@ HumanoidWalk-v0: &humanoid
   exploration_final_eps: 0.02
   exploration_fraction: 0.5
   max_leaves: 200
+  n_step: 4
+  split_prior: 0.0
+  replay_size: 0
 
 HumanoidWalkSlippery-v0:
   <<: *humanoid
@@ -53,11 +60,6 @@ HumanoidWalk-v1: &humanoid_v1
     # costs the learner only the few decisions its discount sees.
     healthy_reward: 1.0
   max_leaves: 50
-  # The learning rule these v1 runs were measured with (docs/learners_unaided.md), from before the
-  # class defaults changed (issue 12): kept so their figures stay reproducible.
-  n_step: 4
-  split_prior: 0.0
-  replay_size: 0
 
 HumanoidWalkSlippery-v1:
   <<: *humanoid_v1
