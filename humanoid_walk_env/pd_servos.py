@@ -137,6 +137,9 @@ class PDServos:
         self._offsets = np.zeros(n)
         self._offset_list: list[float] | None = None
         self._servo_limits = self.torque_limits.copy()
+        # Lists for the per-physics-step path: 17 Python floats beat small numpy arrays there.
+        self._kp_list, self._kd_list = self.kp.tolist(), self.kd.tolist()
+        self._limit_list = self._servo_limits.tolist()
         #: The servos' torque bound of the last physics step plus the offsets (N*m): what the motors could
         #: apply; the env reports the motors' actual torque.
         self.offsets = self._offsets
@@ -154,16 +157,21 @@ class PDServos:
         self.offsets = self._offsets
         # The offset comes first: the servo has what is left of the limit.
         self._servo_limits = lim - np.abs(self._offsets)
+        self._limit_list = self._servo_limits.tolist()
         self._offset_list = self._offsets.tolist() if self._offsets.any() else None
 
     def apply(self) -> None:
         """Send the motor command for the coming physics step (a ``before_substep`` hook)."""
-        q, qd, _, _ = zip(*self._get_joints())
         # The explicit PD torque's size bounds the motor: where it would overshoot the zero-torque
         # velocity within the step (light links, high damping), the solver applies only what reaching
         # that velocity takes, with the true inertia of the loaded body (contacts included).
-        pd = np.abs(self.kp * (self._targets - np.array(q)) - self.kd * np.array(qd))
-        force = np.minimum(pd, self._servo_limits, out=pd).tolist()
+        # (joint state: angle, velocity, reaction forces, motor torque)
+        force = [
+            min(abs(kp * (target - joint[0]) - kd * joint[1]), limit)
+            for kp, kd, target, limit, joint in zip(
+                self._kp_list, self._kd_list, self._target_list, self._limit_list, self._get_joints()
+            )
+        ]
         self._motors(
             targetPositions=self._target_list,
             forces=force,
