@@ -415,7 +415,7 @@ class BalancedGait:
         d_lat = -(-sh * ankle[0] + ch * ankle[1])  # COM left of the stance ankle
         heading_error = _wrap(yaw - self.heading)
 
-        targets = q.copy()  # joints not driven below hold where they are... then set explicitly
+        targets = q.copy()  # a joint not set below keeps its angle (the servo holds it where it is)
         offsets = np.zeros(self._n)
         targets[j["abdomen_y"]] = 0.0
         for arm in ("right_shoulder1", "left_shoulder1", "right_elbow", "left_elbow"):
