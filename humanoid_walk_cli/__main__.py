@@ -258,6 +258,7 @@ def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
         envs=args.envs or list(base.envs),
         algos=algos,
         seeds=args.seeds if args.seeds is not None else base.seeds,
+        fixed_seeds=None if args.seeds is not None else base.fixed_seeds,
         control_steps=args.n_timesteps if args.n_timesteps is not None else base.control_steps,
         jobs=args.jobs,
         out=args.out or base.out,

@@ -52,7 +52,7 @@ def plot_forward_velocity(
     :return: ``path``
     """
     envs = list(curves)
-    fig, axes = plt.subplots(1, len(envs), figsize=(6.5 * len(envs), 4.6), sharey=True, squeeze=False)
+    fig, axes = plt.subplots(1, len(envs), figsize=(max(8.5, 6.5 * len(envs)), 4.6), sharey=True, squeeze=False)
     means: list[float] = [0.0]
     for ax, env_id in zip(axes[0], envs):
         for label, seeds in curves[env_id].items():
@@ -83,8 +83,10 @@ def plot_forward_velocity(
     for ax in axes[0]:
         for handle, label in zip(*ax.get_legend_handles_labels()):
             handles.setdefault(label, handle)
-    fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=4, fontsize=8, frameon=False)
-    fig.tight_layout(rect=(0.0, 0.09, 1.0, 1.0))
+    ncol = 4 if len(envs) > 1 else 2  # one panel is too narrow for four labels in a row
+    rows = -(-len(handles) // ncol)
+    fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=ncol, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0.0, 0.045 + 0.045 * rows, 1.0, 1.0))
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -237,3 +237,13 @@ def test_enjoy_env_kwargs_override_the_trained_env(tmp_path: pathlib.Path) -> No
 def test_demo_and_quick_are_exclusive_presets(tmp_path: pathlib.Path) -> None:
     done = run_cli("compare", "--quick", "--demo", cwd=tmp_path)
     assert done.returncode == 2 and "--quick and --demo" in done.stderr
+
+
+def test_demo_preset_runs_the_learners_on_two_seeds_and_the_fixed_policies_once() -> None:
+    from humanoid_walk_cli.compare.run import DEMO, CompareConfig, runs_of
+
+    runs = [(r.config.algo, r.config.seed, r.config.control_steps) for r in runs_of(CompareConfig(**DEMO))]
+    assert sorted(runs) == sorted(
+        [("tree-q", 0, 40_000), ("tree-q", 1, 40_000), ("dqn", 0, 40_000), ("dqn", 1, 40_000),
+         ("random", 0, 40_000), ("hand-coded", 0, 40_000)]
+    )  # fmt: skip

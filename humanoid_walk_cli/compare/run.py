@@ -33,6 +33,7 @@ class CompareConfig:
     :param envs: env ids, one panel each
     :param algos: algo names
     :param seeds: runs per (env, algo), seeds 0 .. seeds-1
+    :param fixed_seeds: runs of the fixed policies (random, hand-coded), which do not learn; None: ``seeds``
     :param control_steps: training budget of every run in control steps (the same simulated time for
         every agent, whatever its decision interval)
     :param jobs: parallel worker processes
@@ -48,6 +49,7 @@ class CompareConfig:
     envs: Sequence[str] = COMPARE_ENV_IDS
     algos: Sequence[str] = tuple(ALGOS)
     seeds: int = 3
+    fixed_seeds: int | None = None
     control_steps: int = 30_000
     jobs: int = 2
     out: str = "results/compare"
@@ -77,6 +79,7 @@ DEMO = {
     "envs": ("HumanoidWalk-v0",),
     "algos": ("tree-q", "dqn", "random", "hand-coded"),
     "seeds": 2,
+    "fixed_seeds": 1,  # random and the gait learn nothing: one run each shows their level
     "control_steps": 40_000,
     "interval_seconds": 10.0,
     "eval_steps": 1000,
@@ -122,11 +125,23 @@ def runs_of(config: CompareConfig) -> list[PreparedRun]:
         for env_id in config.envs
         for algo in config.algos
         if get_algo(algo).supports(env_id)  # e.g. balanced-gait acts only in the v1 envs
-        for seed in range(config.seeds)
+        for seed in range(_seeds_of(config, algo))
     ]
     if not runs:
         raise UsageError(f"--algos/--envs: none of {list(config.algos)} acts in {list(config.envs)}")
     return sorted(runs, key=lambda r: not r.spec.learner)
+
+
+def _seeds_of(config: CompareConfig, algo: str) -> int:
+    if config.fixed_seeds is not None and not get_algo(algo).learner:
+        return config.fixed_seeds
+    return config.seeds
+
+
+def _seeds_text(config: CompareConfig) -> str:
+    if config.fixed_seeds is None or config.fixed_seeds == config.seeds:
+        return f"{config.seeds} seeds"
+    return f"{config.seeds} seeds ({config.fixed_seeds} for the fixed policies)"
 
 
 def _check_envs(runs: Sequence[PreparedRun]) -> None:
@@ -184,7 +199,7 @@ def compare(config: CompareConfig) -> int:
     total = sum(planned_control_steps(r) for r in runs)
     tqdm.write(
         f"compare: {len(runs)} runs ({len(config.algos)} agents x {len(config.envs)} grounds x "
-        f"{config.seeds} seeds, {config.control_steps} control steps each) on {config.jobs} processes -> {out}"
+        f"{_seeds_text(config)}, {config.control_steps} control steps each) on {config.jobs} processes -> {out}"
     )
     bar = tqdm(total=total, unit="step", desc="compare", dynamic_ncols=True, smoothing=0.05)
     pool = ProcessPoolExecutor(config.jobs, mp_context=ctx, initializer=_init_worker, initargs=(queue, stop))
@@ -287,7 +302,7 @@ def write_outputs(config: CompareConfig, summaries: Sequence[RunSummary]) -> lis
         columns = read_intervals(run_dir / INTERVALS_FILE)
         curves[s.env_id].setdefault(labels[s.algo], []).append((columns["sim_time"], columns["forward_velocity"]))
     budget = (
-        f"{config.seeds} seeds, {config.control_steps} control steps "
+        f"{_seeds_text(config)}, {config.control_steps} control steps "
         f"({config.control_steps / 60:.0f} s simulated) per run, {config.interval_seconds:g} s intervals"
     )
     figure = plot_forward_velocity(curves, out / "forward_velocity.png", subtitle=budget)
