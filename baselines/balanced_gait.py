@@ -55,6 +55,8 @@ class BalancedGaitGains:
 
     :param default_speed: the target speed (m/s) when ``BalancedGait`` is given none
     :param swing_seconds: duration of swing state 0 (knee lifting)
+    :param swing_extend: extra state-0 time per m/s of lateral speed above ``swing_extend_above``, s/(m/s)
+    :param swing_extend_above: lateral speed (m/s) from which the swing lengthens
     :param max_swing_seconds: a swing ends by this time even without contact
     :param stand_seconds: standing still at the start before the first step
     :param shift_seconds: then the weight shifts onto the first stance foot (the left) for this long
@@ -89,6 +91,8 @@ class BalancedGaitGains:
 
     default_speed: float = 1.0
     swing_seconds: float = 0.103
+    swing_extend: float = 0.3
+    swing_extend_above: float = 0.3
     max_swing_seconds: float = 0.6
     double_seconds: float = 0.02793
     push_off: float = 0.0
@@ -156,7 +160,8 @@ class BalancedGaitGains:
 #: slower (0.5 m/s), shorter swings, a backward lean, stronger lateral placement. Every field is written
 #: out, so a change of the defaults leaves it as measured.
 SLIPPERY_GAINS = BalancedGaitGains(
-    default_speed=0.5, swing_seconds=0.103, max_swing_seconds=0.4271, double_seconds=0.02793, push_off=0.0,
+    default_speed=0.5, swing_seconds=0.103, swing_extend=0.0, swing_extend_above=0.3, max_swing_seconds=0.4271,
+    double_seconds=0.02793, push_off=0.0,
     stand_seconds=0.2, shift_seconds=0.3, shift_roll=0.0, swing_hip=(-0.55, -0.35),
     swing_hip_lateral=(-0.07478, -0.07803), c_d=0.1065, c_v=0.1312, c_d_lateral=0.6971, c_v_lateral=0.3138,
     swing_knee=(-1.1, -0.15), stance_knee=-0.1373, swing_ankle=(0.002912, -0.503), stance_ankle=0.06131,
@@ -435,7 +440,9 @@ class BalancedGait:
             s_next[_SWING_STATE] = 0.0
         else:
             state_time = state_time + self.dt
-            if swing_state == 0 and state_time >= g.swing_seconds:
+            # A sideways push (fast lateral motion) lengthens the lift, so the foot is not set down too soon.
+            lift = g.swing_seconds + g.swing_extend * max(0.0, abs(v_lat) - g.swing_extend_above)
+            if swing_state == 0 and state_time >= lift:
                 swing_state = 1
             touched = contact[swing] and swing_state == 1
             if touched or state_time >= g.max_swing_seconds:
