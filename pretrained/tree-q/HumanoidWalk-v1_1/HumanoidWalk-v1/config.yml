@@ -10,22 +10,22 @@ env_kwargs:
   balance_assist: false
   control: pd
   pd_kp:
-    hip_y: 900.0
-    hip_x: 700.0
-    hip_z: 300.0
-    knee: 800.0
-    ankle_y: 300.0
-    ankle_x: 200.0
+    hip_y: 680.0
+    hip_x: 528.9
+    hip_z: 226.7
+    knee: 871.2
+    ankle_y: 218.4
+    ankle_x: 145.6
     abdomen: 600.0
     shoulder: 100.0
     elbow: 60.0
   pd_kd:
-    hip_y: 60.0
-    hip_x: 50.0
-    hip_z: 20.0
-    knee: 50.0
-    ankle_y: 20.0
-    ankle_x: 15.0
+    hip_y: 45.33
+    hip_x: 37.78
+    hip_z: 15.11
+    knee: 54.45
+    ankle_y: 14.56
+    ankle_x: 10.92
     abdomen: 40.0
     shoulder: 10.0
     elbow: 6.0
