@@ -180,7 +180,9 @@ class HumanoidWalkEnv(gym.Env):
       the torque limits with or without the aid (v0 unaided: 4x). Every reset also drops Bullet's cached
       contact manifolds (in all versions), so torque-mode episodes no longer depend on the episode
       before; v0's first-episode numbers are unchanged. ``control="pd"`` (physics-rate servos with torque
-      offsets) is new in this version and works on every body. Measurements: ``docs/humanoid_walk_v1.md``.
+      offsets) is new in this version and works on every body. With the aid in ``control="torque"``, a
+      v1 body's commanded torque acts once per physics step (v0 sends it twice on a control step's first
+      physics step, where Bullet adds the two up: frozen). Measurements: ``docs/humanoid_walk_v1.md``.
     - v0: initial version. Without the aid, v0 took a control step's physics steps in one ``stepSimulation``
       call (``numSubSteps``), where Bullet caps a position motor's impulse per physics step at its force
       times the whole control step: the motors' effective force cap is ``frame_skip`` times the torque
@@ -288,6 +290,10 @@ class HumanoidWalkEnv(gym.Env):
             apply_aid = self._assist.hook(self._sim.client, self.body.body_id)
             if control == "torque":
                 # A TORQUE_CONTROL command lasts one stepSimulation call: resend it every physics step.
+                # v0 also sends it in step(), so its first physics step gets twice the torque (Bullet adds
+                # commands up): frozen there (Version History); v1's bodies send it here only, once each.
+                self._torques_by_substep = model not in V0_MODELS
+
                 def before_substep() -> None:
                     self.body.set_torques(self._torques)  # a list, converted once per control step
                     apply_aid()

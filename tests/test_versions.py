@@ -135,3 +135,20 @@ def test_stiff_pd_servos_hold_the_pose_without_chatter_and_offsets_add_torque():
         env.step(action)
     assert env.joint_positions()[abdomen] - before > 0.02
     env.close()
+
+
+def test_v1_aided_torque_is_sent_once_per_physics_step():
+    """An aid of zero gains must leave a v1 torque episode as it is unaided: v0's aided torque path sends
+    the command twice on each control step's first physics step (Bullet adds them up), v1's must not."""
+
+    def run(**aid) -> np.ndarray:
+        env = gym.make("HumanoidWalk-v1", control="torque", **aid)
+        env.reset(seed=3)
+        rng = np.random.default_rng(0)
+        for _ in range(20):
+            obs, *_ = env.step(rng.uniform(-0.3, 0.3, env.action_space.shape))
+        env.close()
+        return obs
+
+    zero_aid = dict(balance_assist=True, assist_kp=0.0, assist_kd=0.0, assist_kp_yaw=0.0, assist_kd_yaw=0.0)
+    np.testing.assert_array_equal(run(**zero_aid), run())
