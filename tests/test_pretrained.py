@@ -1,5 +1,6 @@
 """The shipped walkers in ``pretrained/<algo>/<env>_<n>/`` (rl-zoo layout): small, without buffers, with
-their config, trained with no aid, and ``humanoid-walk enjoy -f pretrained`` plays them."""
+their config, trained with no aid (or weaned by the aid curriculum, the level it walks at recorded),
+and ``humanoid-walk enjoy -f pretrained`` plays them."""
 
 from __future__ import annotations
 
@@ -38,7 +39,12 @@ def test_a_shipped_model_is_small_bufferless_unaided_and_configured(run_dir):
         assert not [name for name in archive.namelist() if "buffer" in name]
     config = yaml.safe_load((run_dir / env_id / "config.yml").read_text())
     assert config["algo"] == algo and config["env_id"] == env_id
-    assert config["env_kwargs"].get("balance_assist") is False  # walkers with no aid only
+    if config["env_kwargs"].get("balance_assist"):
+        # An aided walker only as weaned by the aid curriculum, its level recorded (docs/balance_aid.md).
+        assert "assist_reached" in config and config["env_kwargs"]["assist_kp"] < 1500
+        assert config["env_kwargs"]["assist_kp"] <= config["assist_ladder"]["lowest_walking_kp"]
+    else:
+        assert config["env_kwargs"].get("balance_assist") is False
 
 
 @pytest.mark.parametrize("run_dir", RUNS[:1], ids=[f"{a}/{e}_{n}" for a, e, n in map(run_of, RUNS[:1])])
