@@ -35,6 +35,8 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
+from baselines._observations import observation_batch
+
 #: Rows of the controller's state per env (SB3's ``state``): see :meth:`BalancedGait.predict`.
 STATE_SIZE = 4
 _T, _STANCE, _STATE_TIME, _SWING_STATE = range(STATE_SIZE)
@@ -362,13 +364,7 @@ class BalancedGait:
         :param deterministic: unused (the controller is deterministic)
         :return: actions (targets then offsets, normalised) and the next states
         """
-        obs = np.asarray(observation, dtype=np.float64)
-        single = obs.ndim == 1
-        batch = obs.reshape(1, -1) if single else obs
-        if batch.ndim != 2 or batch.shape[1] != self._n_obs:
-            raise ValueError(
-                f"observation must have shape ({self._n_obs},) or (n_envs, {self._n_obs}), got {obs.shape}"
-            )
+        batch, single = observation_batch(observation, self._n_obs)
         n = batch.shape[0]
         plain_loop = state is None and episode_start is None
         if plain_loop and self._own_state is not None and self._own_state.shape[0] == n:

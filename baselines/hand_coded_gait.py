@@ -11,6 +11,7 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
 from baselines._joint_space import JointSpace
+from baselines._observations import observation_batch
 from humanoid_walk_env.gait_pattern import GaitPattern
 
 
@@ -139,13 +140,7 @@ class HandCodedGait:
         :param deterministic: unused (the gait is deterministic)
         :return: normalised actions (same batch shape as ``observation``) and the next counters
         """
-        obs = np.asarray(observation, dtype=np.float64)
-        single = obs.ndim == 1
-        batch = obs.reshape(1, -1) if single else obs
-        if batch.ndim != 2 or batch.shape[1] != self._n_obs:
-            raise ValueError(
-                f"observation must have shape ({self._n_obs},) or (n_envs, {self._n_obs}), got {obs.shape}"
-            )
+        batch, single = observation_batch(observation, self._n_obs)
         n = batch.shape[0]
         own = state is None
         if own:

@@ -162,3 +162,12 @@ def test_balance_feedback_moves_the_swing_hip_forward_and_the_stance_hip_against
     assert change[names.index("left_hip_y")] == pytest.approx(0.5 * -0.1, abs=1e-5)  # flex to bring the torso up
     assert np.count_nonzero(np.abs(change) > 1e-6) == 2
     env.close()
+
+
+@pytest.mark.parametrize("shape", [(47,), (2, 49), (2, 3, 48), ()])
+def test_fixed_controllers_refuse_observations_of_another_shape(shape):
+    env = gym.make("HumanoidWalk-v0")
+    gait = HandCodedGait(env)
+    with pytest.raises(ValueError, match=r"observation must have shape \(48,\) or \(n_envs, 48\)"):
+        gait.predict(np.zeros(shape))
+    env.close()
