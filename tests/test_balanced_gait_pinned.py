@@ -1,0 +1,39 @@
+"""BalancedGait's default behaviour is pinned: learners are trained over it, so a refactor (or a new option left
+at its default) must not move a single action. Measured on main at 020897a."""
+
+from __future__ import annotations
+
+import hashlib
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import humanoid_walk_env  # noqa: F401  (registers the ids)
+from baselines import BalancedGait
+
+# HumanoidWalk-v1, friction 1.0, no aid, default gains and target speed, reset seed 0, 300 control steps (5 s).
+PINNED_SHA256 = "a30d529a31700f43f81d0fc5e1c50ef05a28749867110eae8f5edc8287ad168c"
+PINNED_SUM, PINNED_ABS_SUM = 1225.883759829961, 1687.885713149135
+PINNED_X, PINNED_Y = 4.228407795489012, -0.011854299458256142
+
+
+def test_default_actions_over_300_control_steps_are_pinned():
+    env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())
+    gait = BalancedGait(env)
+    obs, info = env.reset(seed=0)
+    state, start, actions = None, np.array([True]), []
+    for _ in range(300):
+        action, state = gait.predict(obs, state, episode_start=start)
+        start = np.array([False])
+        actions.append(action)
+        obs, _, terminated, _, info = env.step(action)
+        assert not terminated
+    env.close()
+    a = np.array(actions)
+    # The figures first (they say how far it drifted), then the bits.
+    assert float(a.astype(np.float64).sum()) == pytest.approx(PINNED_SUM, abs=1e-9)
+    assert float(np.abs(a.astype(np.float64)).sum()) == pytest.approx(PINNED_ABS_SUM, abs=1e-9)
+    assert info["x_position"] == pytest.approx(PINNED_X, abs=1e-9)
+    assert info["y_position"] == pytest.approx(PINNED_Y, abs=1e-9)
+    assert hashlib.sha256(a.tobytes()).hexdigest() == PINNED_SHA256
