@@ -491,6 +491,12 @@ class BalancedGait:
         # The servo damps the hip's motion, which is mostly the leg turning under the body: cancel that,
         # damp the torso's rotation instead.
         wx, wy, wz = w
+        if self.heading != 0.0:
+            # The errors are in the heading frame (the torso's yaw follows the heading); the observed rates
+            # are in the world frame: turn them into the heading frame, or roll and pitch damping swap at 90
+            # degrees. At heading 0 the rates are used as they are (bit for bit as before).
+            ch, sh = math.cos(self.heading), math.sin(self.heading)
+            wx, wy = ch * wx + sh * wy, -sh * wx + ch * wy
         # (A hip torque turns the pelvis the other way: +tau on hip_y pitches the torso back.)
         c = g.hip_damping_cancel
         offsets[hy] = c * self._kd[hy] * qd[hy] + g.kd_torso * wy

@@ -28,6 +28,26 @@ def test_walks_five_metres_with_no_aid_on_v1():
         assert not terminated, f"fell at x = {info['x_position']:.2f} m"
     assert info["x_position"] >= 5.0
     assert abs(info["y_position"]) < 1.0
+    # Pinned: the default behaviour on v1 (heading 0, default gains and speed) must not change bit for bit;
+    # learned walkers are trained over it.
+    assert round(info["x_position"], 4) == 7.5155
+    env.close()
+
+
+def test_walks_at_a_heading_of_ninety_degrees():
+    """At heading pi/2 the torso's roll and pitch errors are in the heading frame; damping them with the
+    world-frame rates swapped roll and pitch damping, and it fell within 5-6.5 s (seeds 0, 1)."""
+    env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())
+    gait = BalancedGait(env, heading=np.pi / 2)
+    obs, info = env.reset(seed=1)
+    state, start = None, np.array([True])
+    for _ in range(480):  # 8 s of simulated time
+        action, state = gait.predict(obs, state, episode_start=start)
+        start = np.array([False])
+        obs, _, terminated, truncated, info = env.step(action)
+        assert not terminated, f"fell at ({info['x_position']:.2f}, {info['y_position']:.2f}) m"
+    assert info["y_position"] >= 5.0
+    assert abs(info["x_position"]) < 1.5
     env.close()
 
 
@@ -46,12 +66,16 @@ def test_plain_loop_and_vec_env_batch_give_the_same_actions():
     batch_gait = BalancedGait(venv)
     obs = venv.reset()
     state, start = None, np.ones(2, dtype=bool)
+    batch = []
     for _ in range(40):
         actions, state = batch_gait.predict(obs, state, episode_start=start)
         assert actions.shape == (2, 34) and state.shape == (2, 4)
+        batch.append(actions[0])
         start = np.zeros(2, dtype=bool)
         obs, *_ = venv.step(actions)
     assert np.all(np.isfinite(plain)) and np.all(np.abs(plain) <= 1.0)
+    # make_vec_env seeds its first env with the same seed: the batch's first row is the plain loop, exactly.
+    np.testing.assert_array_equal(np.array(batch), np.array(plain))
     env.close()
     venv.close()
 
