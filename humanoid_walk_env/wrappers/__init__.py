@@ -1,5 +1,5 @@
-"""Discrete-action wrappers for HumanoidWalkEnv (postures, joint steps, scaled controller steps, controller
-commands) and the paper's discrete gait state."""
+"""Wrappers for HumanoidWalkEnv: discrete actions (postures, joint steps, scaled controller steps, controller
+commands), a residual over a controller (Box), a walking reward, and the paper's discrete gait state."""
 
 from humanoid_walk_env.wrappers.controller_commands import (
     COMMAND_PREFIX,
@@ -18,6 +18,11 @@ from humanoid_walk_env.wrappers.discrete_state import (
 )
 from humanoid_walk_env.wrappers.joint_delta_actions import JointDeltaActions
 from humanoid_walk_env.wrappers.posture_actions import PostureActions
+from humanoid_walk_env.wrappers.residual_actions import (
+    CONTROLLER_ACTION_PREFIX,
+    ResidualActions,
+    ResidualController,
+)
 from humanoid_walk_env.wrappers.scaled_controller_actions import (
     PHASE_NAME,
     SAGITTAL_LEG_JOINTS,
@@ -25,10 +30,12 @@ from humanoid_walk_env.wrappers.scaled_controller_actions import (
     ScaledControllerActions,
 )
 from humanoid_walk_env.wrappers.target_stepper import TargetStepper
+from humanoid_walk_env.wrappers.walking_reward import WalkingReward
 
 __all__ = [
     "BOTH_FEET",
     "COMMAND_PREFIX",
+    "CONTROLLER_ACTION_PREFIX",
     "LEFT_FOOT",
     "NO_FOOT",
     "PHASE_NAME",
@@ -40,8 +47,11 @@ __all__ = [
     "JointController",
     "JointDeltaActions",
     "PostureActions",
+    "ResidualActions",
+    "ResidualController",
     "ScaledControllerActions",
     "TargetStepper",
+    "WalkingReward",
     "foot_contact_class",
     "head_class",
     "phase_bin",
