@@ -36,6 +36,8 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
 from baselines._observations import observation_batch
+from humanoid_walk_env import pd_servos
+from humanoid_walk_env.walk_env import JOINT_VELOCITY_SCALE
 
 #: Rows of the controller's state per env (SB3's ``state``): see :meth:`BalancedGait.predict`.
 STATE_SIZE = 4
@@ -44,11 +46,10 @@ _RIGHT, _LEFT = 0, 1
 _SIDES = ("right", "left")
 
 
-#: The env's servo gains the controller was tuned with, by joint-name part (N*m/rad, N*m*s/rad).
-SERVO_KP = {"hip_y": 680.0, "hip_x": 528.9, "hip_z": 226.7, "knee": 871.2, "ankle_y": 218.4, "ankle_x": 145.6,
-            "abdomen": 600.0, "shoulder": 100.0, "elbow": 60.0}  # fmt: skip
-SERVO_KD = {"hip_y": 45.33, "hip_x": 37.78, "hip_z": 15.11, "knee": 54.45, "ankle_y": 14.56, "ankle_x": 10.92,
-            "abdomen": 40.0, "shoulder": 10.0, "elbow": 6.0}  # fmt: skip
+#: The env's servo gains the controller was tuned with, by joint-name part (N*m/rad, N*m*s/rad): one set,
+#: kept in the env's servo module (``humanoid_walk_env.pd_servos.TUNED_KP``, ``TUNED_KD``).
+SERVO_KP = pd_servos.TUNED_KP
+SERVO_KD = pd_servos.TUNED_KD
 
 
 @dataclass(frozen=True)
@@ -159,8 +160,8 @@ class BalancedGaitGains:
 
 
 #: Settings tuned on friction 0.1 (a local search from the defaults, seeds 0-2 of HumanoidWalkSlippery-v1):
-#: slower (0.5 m/s), shorter swings, a backward lean, stronger lateral placement. Every field is written
-#: out, so a change of the defaults leaves it as measured.
+#: slower (0.5 m/s), shorter swings, a backward lean, stronger lateral placement. Every field but the servo
+#: gains (one set for both grounds) is written out, so a change of the defaults leaves it as measured.
 SLIPPERY_GAINS = BalancedGaitGains(
     default_speed=0.5, swing_seconds=0.103, swing_extend=0.0, swing_extend_above=0.3, max_swing_seconds=0.4271,
     double_seconds=0.02793, push_off=0.0,
@@ -169,20 +170,38 @@ SLIPPERY_GAINS = BalancedGaitGains(
     swing_knee=(-1.1, -0.15), stance_knee=-0.1373, swing_ankle=(0.002912, -0.503), stance_ankle=0.06131,
     lean=-0.1448, lean_per_speed=0.05, k_torso=1.067, kd_torso=43.44, hip_damping_cancel=0.3514,
     k_heading=1.196, kd_heading=14.51, swing_comp=0.0, use_hip_yaw=True,
-    kp={"hip_y": 680.0, "hip_x": 528.9, "hip_z": 226.7, "knee": 871.2, "ankle_y": 218.4, "ankle_x": 145.6,
-        "abdomen": 600.0, "shoulder": 100.0, "elbow": 60.0},
-    kd={"hip_y": 45.33, "hip_x": 37.78, "hip_z": 15.11, "knee": 54.45, "ankle_y": 14.56, "ankle_x": 10.92,
-        "abdomen": 40.0, "shoulder": 10.0, "elbow": 6.0},
+    kp=dict(SERVO_KP), kd=dict(SERVO_KD),
 )  # fmt: skip
 
 
 # ------------------------------------------------------------------------------------------ kinematics
-# humanoid17_v1.xml, frames in metres: torso origin -> abdomen joint -> hip joint -> knee joint -> ankle.
-_TORSO_COM = np.array([-0.0025, 0.0, 0.0347])  # the torso's inertial frame (the observed base position)
-_ABDOMEN = np.array([-0.01, 0.0, -0.195])  # lwaist at (-.01, 0, -.26), its joint .065 above
-_HIP = {_RIGHT: np.array([0.0, -0.1, -0.27]), _LEFT: np.array([0.0, 0.1, -0.27])}  # pelvis .23 below, thigh
-_KNEE = {_RIGHT: np.array([0.0, 0.01, -0.383]), _LEFT: np.array([0.0, -0.01, -0.383])}
-_ANKLE = np.array([0.0, 0.0, -0.33])  # ankle_y joint: foot origin .41 below the knee joint, joint .08 up
+@dataclass(frozen=True)
+class _LegChain:
+    """The frames of the forward kinematics, from the env's ``joint_origins`` and ``base_inertial_position``
+    (humanoid17_v1: torso origin -> abdomen joint -> hip joint -> knee joint -> ankle_y joint), metres."""
+
+    torso_com: np.ndarray  # the torso's inertial frame (the observed base position), torso frame
+    abdomen: np.ndarray  # the abdomen joint, torso frame
+    hip: dict[int, np.ndarray]  # the hip joints from the abdomen joint, per side
+    knee: dict[int, np.ndarray]  # the knee from the hip
+    ankle: np.ndarray  # the ankle_y joint from the knee (the same on both sides)
+
+    @classmethod
+    def of(cls, origins: Mapping[str, np.ndarray], torso_com: np.ndarray) -> _LegChain:
+        def link(a: str, b: str) -> np.ndarray:
+            # Rounded as the origins are (the asset's lengths are given to 0.1 mm): no float-difference bits.
+            return np.round(np.asarray(origins[b], dtype=np.float64) - np.asarray(origins[a], dtype=np.float64), 9)
+
+        ankles = {link(f"{side}_knee", f"{side}_ankle_y").tobytes() for side in _SIDES}
+        if len(ankles) != 1:
+            raise ValueError("BalancedGait needs a body whose shins are alike (joint_origins of the knees and ankles)")
+        return cls(
+            torso_com=np.asarray(torso_com, dtype=np.float64),
+            abdomen=np.asarray(origins["abdomen_y"], dtype=np.float64),
+            hip={side: link("abdomen_y", f"{name}_hip_x") for side, name in enumerate(_SIDES)},
+            knee={side: link(f"{name}_hip_x", f"{name}_knee") for side, name in enumerate(_SIDES)},
+            ankle=link("right_knee", "right_ankle_y"),
+        )
 
 
 def _rx(a: float) -> np.ndarray:
@@ -200,18 +219,18 @@ def _rz(a: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def _ankle_from_com(torso_rotation: np.ndarray, q: Mapping[str, float], side: int) -> np.ndarray:
+def _ankle_from_com(chain: _LegChain, torso_rotation: np.ndarray, q: Mapping[str, float], side: int) -> np.ndarray:
     """The ankle minus the torso's centre of mass, world frame (m), from the joint angles."""
     name = _SIDES[side]
     mirror = 1.0 if side == _RIGHT else -1.0  # the left hip_x and hip_z axes point the other way
     r = torso_rotation
-    p = r @ (_ABDOMEN - _TORSO_COM)
+    p = r @ (chain.abdomen - chain.torso_com)
     r = r @ _ry(q["abdomen_y"])
-    p = p + r @ _HIP[side]
+    p = p + r @ chain.hip[side]
     r = r @ _rx(mirror * q[f"{name}_hip_x"]) @ _rz(mirror * q[f"{name}_hip_z"]) @ _ry(q[f"{name}_hip_y"])
-    p = p + r @ _KNEE[side]
+    p = p + r @ chain.knee[side]
     r = r @ _ry(-q[f"{name}_knee"])
-    return p + r @ _ANKLE
+    return p + r @ chain.ankle
 
 
 def _rotation(roll: float, pitch: float, yaw: float) -> np.ndarray:
@@ -281,8 +300,10 @@ class BalancedGait:
         self._n_obs = len(self.observation_names)
         self._j = {name: i for i, name in enumerate(self.joint_names)}
         self._o = {name: self.observation_names.index(name) for name in _NEEDED_OBS}
-        self._q0 = 10
-        self._qd0 = 10 + self._n
+        self._q0 = _block(self.observation_names, [f"{name}_pos" for name in self.joint_names])
+        self._qd0 = _block(self.observation_names, [f"{name}_vel" for name in self.joint_names])
+        self._qd_scale = 1.0 / JOINT_VELOCITY_SCALE  # the observation's joint speeds are scaled by the env
+        self._chain = _LegChain.of(read("joint_origins"), read("base_inertial_position"))
         self._kp = _by_name(self.gains.kp, self.joint_names, "gains.kp")
         self._kd = _by_name(self.gains.kd, self.joint_names, "gains.kd")
         self.target_speed = 1.0
@@ -395,7 +416,7 @@ class BalancedGait:
         j = self._j
         ix = self._o
         q = self._mid + o[self._q0 : self._q0 + self._n] * self._half
-        qd = o[self._qd0 : self._qd0 + self._n] * 10.0
+        qd = o[self._qd0 : self._qd0 + self._n] * self._qd_scale
         qn = dict(zip(self.joint_names, q))
         roll, pitch, yaw = o[ix["torso_roll"]], o[ix["torso_pitch"]], o[ix["torso_yaw"]]
         wx, wy, wz = o[ix["torso_wx"]], o[ix["torso_wy"]], o[ix["torso_wz"]]
@@ -411,7 +432,7 @@ class BalancedGait:
         vx_w, vy_w = o[ix["torso_vx"]], o[ix["torso_vy"]]
         v_fwd, v_lat = ch * vx_w + sh * vy_w, -sh * vx_w + ch * vy_w
         rot = _rotation(roll, pitch, yaw)
-        ankle = _ankle_from_com(rot, qn, stance)  # stance ankle minus COM, world
+        ankle = _ankle_from_com(self._chain, rot, qn, stance)  # stance ankle minus COM, world
         d_fwd = -(ch * ankle[0] + sh * ankle[1])  # COM ahead of the stance ankle
         d_lat = -(-sh * ankle[0] + ch * ankle[1])  # COM left of the stance ankle
         heading_error = _wrap(yaw - self.heading)
@@ -444,7 +465,7 @@ class BalancedGait:
             if touched or state_time >= g.max_swing_seconds:
                 stance, swing = swing, stance
                 state_time, swing_state = 0.0, 0
-                ankle = _ankle_from_com(rot, qn, stance)
+                ankle = _ankle_from_com(self._chain, rot, qn, stance)
                 d_fwd = -(ch * ankle[0] + sh * ankle[1])
                 d_lat = -(-sh * ankle[0] + ch * ankle[1])
             s_next[_STANCE], s_next[_STATE_TIME], s_next[_SWING_STATE] = stance, state_time, swing_state
@@ -521,6 +542,14 @@ class BalancedGait:
         # Foot at the state's world pitch, from the thigh's target and the knee's.
         targets[j[f"{name}_ankle_y"]] = g.swing_ankle[k] - sagittal + knee
         targets[j[f"{name}_ankle_x"]] = -lateral  # the foot level: thigh roll plus ankle roll = 0
+
+
+def _block(names: tuple[str, ...], wanted: list[str]) -> int:
+    """Where ``wanted`` starts in the observation (its names in a row, as the env lays them out)."""
+    start = names.index(wanted[0]) if wanted[0] in names else -1
+    if start < 0 or list(names[start : start + len(wanted)]) != wanted:
+        raise ValueError(f"BalancedGait needs the observation to hold {wanted[0]} .. {wanted[-1]} in a row")
+    return start
 
 
 def _wrap(a: float) -> float:

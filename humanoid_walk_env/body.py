@@ -116,6 +116,13 @@ class Humanoid:
         links = range(-1, client.getNumJoints(self.body_id))
         _apply_explicit_inertia(client, self.body_id, MODELS[model], self.link_index)
         self.total_mass = float(sum(client.getDynamicsInfo(self.body_id, j)[0] for j in links))
+        #: Each hinge's position (m) in the torso's frame with every joint at 0, from the asset
+        #: (:func:`joint_origins`); the torso's inertial frame (the base position PyBullet reports) in the same frame.
+        self.joint_origins: dict[str, np.ndarray] = joint_origins(MODELS[model])
+        # (The asset's own figure where it gives one: PyBullet keeps it in single precision.)
+        self.base_inertial_position = _root_inertial(MODELS[model])
+        if self.base_inertial_position is None:
+            self.base_inertial_position = np.asarray(client.getDynamicsInfo(self.body_id, -1)[3], dtype=np.float64)
         self.head_offset = _HEAD_OFFSET
         if model not in V0_MODELS:
             self.head_offset = _HEAD_OFFSET - client.getDynamicsInfo(self.body_id, -1)[3][2]
@@ -241,6 +248,44 @@ def _apply_explicit_inertia(client: BulletClient, body_id: int, path: str, link_
         link = -1 if name == root.find("worldbody/body").get("name") else link_index[name]
         diagonal = [float(v) for v in inertial.get("diaginertia").split()]
         client.changeDynamics(body_id, link, localInertiaDiagonal=diagonal)
+
+
+def joint_origins(path: str) -> dict[str, np.ndarray]:
+    """Every hinge's position (m) in the root body's frame with every joint at 0: the sums of the MJCF's body
+    and joint ``pos`` down the tree, rounded to 1 nm (the assets give lengths to 0.1 mm; the rounding drops
+    the float sums' last bits, so ``-0.165 - 0.04 - 0.065`` is the -0.27 it means).
+
+    The bodies' ``quat`` rotations are left out: in humanoid17_v1 the waist and the pelvis each turn by
+    0.004 rad about y, which moves the ankle about 7 mm, and controllers were tuned with the straight chain.
+
+    :param path: the MJCF file
+    """
+    out: dict[str, np.ndarray] = {}
+
+    def walk(body: ElementTree.Element, origin: np.ndarray) -> None:
+        for joint in body.findall("joint"):
+            if joint.get("type", "hinge") == "hinge":
+                out[joint.get("name")] = np.round(origin + _vector(joint.get("pos", "0 0 0")), 9)
+        for child in body.findall("body"):
+            walk(child, origin + _vector(child.get("pos", "0 0 0")))
+
+    walk(_root_body(path), np.zeros(3))
+    return out
+
+
+def _root_body(path: str) -> ElementTree.Element:
+    root = ElementTree.parse(path).getroot()
+    return next(b for b in root.iter("body") if b.find("joint") is None and b.find("body") is not None)
+
+
+def _root_inertial(path: str) -> np.ndarray | None:
+    """The root body's ``<inertial pos>`` (m, its own frame), or None where the asset gives none."""
+    inertial = _root_body(path).find("inertial")
+    return None if inertial is None else _vector(inertial.get("pos", "0 0 0"))
+
+
+def _vector(text: str) -> np.ndarray:
+    return np.array([float(v) for v in text.split()], dtype=np.float64)
 
 
 def euler_from_quaternion(q: tuple[float, float, float, float]) -> tuple[float, float, float]:

@@ -45,6 +45,14 @@ DEFAULT_KP: dict[str, float] = {
     "elbow": 160.0,
 }
 
+#: Softer servo gains, found by a local search together with ``baselines.BalancedGait``'s settings on
+#: ``HumanoidWalk-v1`` (docs/balanced_gait.md): stiffness (N*m/rad) and damping (N*m*s/rad) by joint-name part.
+#: Every BalancedGait setting (both grounds) uses these; ``BalancedGait.env_kwargs()`` passes them to the env.
+TUNED_KP: dict[str, float] = {"hip_y": 680.0, "hip_x": 528.9, "hip_z": 226.7, "knee": 871.2, "ankle_y": 218.4,
+                              "ankle_x": 145.6, "abdomen": 600.0, "shoulder": 100.0, "elbow": 60.0}  # fmt: skip
+TUNED_KD: dict[str, float] = {"hip_y": 45.33, "hip_x": 37.78, "hip_z": 15.11, "knee": 54.45, "ankle_y": 14.56,
+                              "ankle_x": 10.92, "abdomen": 40.0, "shoulder": 10.0, "elbow": 6.0}  # fmt: skip
+
 
 def joint_gains(
     name: str, value: float | Sequence[float] | Mapping[str, float], joint_names: Sequence[str]

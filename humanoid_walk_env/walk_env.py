@@ -317,6 +317,10 @@ class HumanoidWalkEnv(gym.Env):
 
         n = self.body.n_joints
         self.joint_names: tuple[str, ...] = self.body.joint_names
+        #: The body's geometry for controllers (a VecEnv's ``get_attr`` reads them): each hinge's position in
+        #: the torso's frame with every joint at 0 (m), and the torso's inertial frame (the observed base) there.
+        self.joint_origins: dict[str, np.ndarray] = self.body.joint_origins
+        self.base_inertial_position: np.ndarray = self.body.base_inertial_position
         self.action_names = self.joint_names
         if control == "pd":  # the targets, then the torque offsets
             self.action_names = self.joint_names + tuple(f"{j}_offset" for j in self.joint_names)
