@@ -202,8 +202,13 @@ def watch(
     if gait_cycle is not None and cycles is not None:
         from humanoid_walk_cli.gait_plot import plot_gait_cycle
 
+        from humanoid_walk_env.metrics.joint_ranges import joint_ranges, reference_table
+
         title = f"{spec.label} on {env_id} ({aid}), {episodes} episode(s) from seed {seed}"
-        plot_gait_cycle(cycles.cycles(), pathlib.Path(gait_cycle), title)
+        legs = cycles.cycles()
+        plot_gait_cycle(legs, pathlib.Path(gait_cycle), title)
+        # The figure's peaks in numbers, beside the adult reference (docs/gait_lab.md).
+        print(reference_table(joint_ranges(legs), title=spec.label))
     return results
 
 

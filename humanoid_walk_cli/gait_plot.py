@@ -18,14 +18,19 @@ if TYPE_CHECKING:
 _COLOURS = {"left": "tab:blue", "right": "tab:red"}
 
 
-def plot_gait_cycle(legs: tuple[LegCycles, LegCycles], path: pathlib.Path, title: str) -> pathlib.Path:
+def plot_gait_cycle(
+    legs: tuple[LegCycles, LegCycles], path: pathlib.Path, title: str, reference: bool = True
+) -> pathlib.Path:
     """Draw the figure; a leg with no complete stride is said so on the panel instead of drawn.
 
     :param legs: the (left, right) strides (``GaitCycleRecorder.cycles()``)
     :param path: the PNG to write
     :param title: the figure's title (agent, env, aid level, episodes)
+    :param reference: draw the adult reference outline beside the curves (grey, dashed:
+        ``humanoid_walk_env.metrics.joint_ranges.REFERENCE_CURVES``)
     """
     from humanoid_walk_env.metrics.gait_cycle import CYCLE_POINTS, JOINTS
+    from humanoid_walk_env.metrics.joint_ranges import reference_curve
 
     x = np.linspace(0.0, 100.0, CYCLE_POINTS)
     fig, axes = plt.subplots(len(JOINTS), 1, figsize=(6.0, 7.5), sharex=True)
@@ -45,6 +50,8 @@ def plot_gait_cycle(legs: tuple[LegCycles, LegCycles], path: pathlib.Path, title
             ax.fill_between(x, mean - sd, mean + sd, color=colour, alpha=0.2, linewidth=0)
             if leg.toe_off:
                 ax.axvline(float(np.mean(leg.toe_off)), color=colour, linestyle="--", linewidth=0.8)
+        if reference:
+            ax.plot(x, reference_curve(panel), color="0.45", linestyle=":", linewidth=1.5, label="adult (outline)")
         if notes:
             ax.text(0.02, 0.9, "; ".join(notes), transform=ax.transAxes, fontsize=8, va="top")
         ax.set_ylabel(f"{panel} (deg)")
@@ -55,7 +62,10 @@ def plot_gait_cycle(legs: tuple[LegCycles, LegCycles], path: pathlib.Path, title
     axes[-1].set_xlabel("% of stride from heel strike (dashed: mean toe-off)")
     axes[-1].set_xlim(0.0, 100.0)
     fig.suptitle(title, fontsize=10)
-    fig.text(0.5, 0.005, "mean ± 1 SD over strides", ha="center", fontsize=8)
+    note = "mean ± 1 SD over strides"
+    if reference:
+        note += "; dotted: adult reference outline (Winter 2009, Perry and Burnfield 2010)"
+    fig.text(0.5, 0.005, note, ha="center", fontsize=8)
     fig.tight_layout(rect=(0, 0.02, 1, 0.97))
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)

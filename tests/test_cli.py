@@ -88,6 +88,7 @@ def test_train_then_enjoy_a_saved_model(tmp_path: pathlib.Path) -> None:
     assert len(lines) == 2 and all("distance" in line and "m/s" in line for line in lines)
     assert sum(line.startswith("  gait: ") for line in enjoyed.stdout.splitlines()) == 2
     assert cycle.stat().st_size > 10_000
+    assert "| joint | phase | tree" in enjoyed.stdout  # the figure's peaks beside the adult reference
 
 
 @pytest.mark.parametrize("algo", ["hand-coded", "tree-q"])

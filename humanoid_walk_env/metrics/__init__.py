@@ -8,6 +8,7 @@ from humanoid_walk_env.metrics.callback import WalkingMetricsCallback
 from humanoid_walk_env.metrics.gait_cycle import GaitCycleRecorder, LegCycles
 from humanoid_walk_env.metrics.gait_events import GaitEvents, window_tally
 from humanoid_walk_env.metrics.gait_parameters import REFERENCE, GaitParameters, GaitTally, gait_parameters
+from humanoid_walk_env.metrics.joint_ranges import JOINT_REFERENCE, JointRange, joint_ranges, reference_table
 from humanoid_walk_env.metrics.records_writer import write_records
 from humanoid_walk_env.metrics.runner import run_policy
 from humanoid_walk_env.metrics.walking_metrics import (
@@ -41,6 +42,7 @@ __all__ = [
     "KEY_EPISODE_LENGTH",
     "KEY_FALLS_PER_MIN",
     "KEY_FORWARD_VELOCITY",
+    "JOINT_REFERENCE",
     "REFERENCE",
     "AssistTally",
     "EpisodeRecord",
@@ -49,12 +51,15 @@ __all__ = [
     "GaitParameters",
     "GaitTally",
     "IntervalRecord",
+    "JointRange",
     "LegCycles",
     "WalkingMetrics",
     "WalkingMetricsCallback",
     "WalkingSummary",
     "cost_of_transport",
     "gait_parameters",
+    "joint_ranges",
+    "reference_table",
     "run_policy",
     "window_tally",
     "write_records",
