@@ -201,7 +201,6 @@ def watch(
         _move_video(video_dir, video)
     if gait_cycle is not None and cycles is not None:
         from humanoid_walk_cli.gait_plot import plot_gait_cycle
-
         from humanoid_walk_env.metrics.joint_ranges import joint_ranges, reference_table
 
         title = f"{spec.label} on {env_id} ({aid}), {episodes} episode(s) from seed {seed}"

@@ -31,6 +31,7 @@ from humanoid_walk_env.metrics.walking_metrics import (
 )
 
 __all__ = [
+    "JOINT_REFERENCE",
     "KEY_ASSIST_KP",
     "KEY_ASSIST_NEGATIVE_WORK",
     "KEY_ASSIST_POSITIVE_WORK",
@@ -42,7 +43,6 @@ __all__ = [
     "KEY_EPISODE_LENGTH",
     "KEY_FALLS_PER_MIN",
     "KEY_FORWARD_VELOCITY",
-    "JOINT_REFERENCE",
     "REFERENCE",
     "AssistTally",
     "EpisodeRecord",
