@@ -69,7 +69,7 @@ def test_plain_loop_and_vec_env_batch_give_the_same_actions():
     batch = []
     for _ in range(40):
         actions, state = batch_gait.predict(obs, state, episode_start=start)
-        assert actions.shape == (2, 34) and state.shape == (2, 4)
+        assert actions.shape == (2, 34) and state.shape == (2, 5)
         batch.append(actions[0])
         start = np.zeros(2, dtype=bool)
         obs, *_ = venv.step(actions)
