@@ -6,6 +6,7 @@ Bad input ends with argparse's one-line ``usage``/``error`` message and exit cod
 from __future__ import annotations
 
 import argparse
+import math
 import shlex
 import signal
 import sys
@@ -17,6 +18,7 @@ from humanoid_walk_cli.compare.queue import add_queue_arguments
 from humanoid_walk_cli.envs import COMPARE_ENV_IDS, ENV_IDS, VEC_ENVS
 from humanoid_walk_cli.ladder_cmd import add_ladder_parser, run_ladder_command
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
+from humanoid_walk_cli.records import aid_words, env_aid_words
 from humanoid_walk_cli.tune.command import add_tune_parser, run_tune
 
 
@@ -27,7 +29,7 @@ def _add_env_kwargs(parser: argparse.ArgumentParser) -> None:
         metavar="KEY:VALUE",
         default=None,
         help="env keyword arguments, e.g. friction:0.1 balance_assist:false "
-        "(default: balance_assist:true, the aid the paper's tree agent had)",
+        "(default: the agent's YAML entry, else the env's own: no aid; v0's entries ask for the aid)",
     )
 
 
@@ -184,7 +186,8 @@ def _train(args: argparse.Namespace) -> int:
 
     def started() -> None:
         # Flushed at once: a wrapper script (or the tests) waits for this line to know training runs.
-        tqdm.write(f"train: training {run.spec.name} on {run.config.env_id} -> {run.run_dir}")
+        aid = env_aid_words(run.env_kwargs, run.settings.assist_curriculum is not None)
+        tqdm.write(f"train: training {run.spec.name} on {run.config.env_id} ({aid}) -> {run.run_dir}")
         sys.stdout.flush()
 
     try:
@@ -199,13 +202,13 @@ def _train(args: argparse.Namespace) -> int:
         return 130
     print(
         f"train: {summary.control_steps} control steps in {summary.wall_time:.0f} s; final interval "
-        f"{summary.final_velocity:.2f} m/s"
+        f"{summary.final_velocity:.2f} m/s ({aid_words(summary.train.get('assist_kp', math.nan))})"
     )
     if summary.evaluation:
         e = summary.evaluation
         print(
-            f"train: evaluation {e['forward_velocity']:.2f} m/s, {e['mean_distance']:.1f} m per episode, "
-            f"{e['falls_per_min']:.1f} falls/min"
+            f"train: evaluation ({aid_words(e.get('assist_kp', math.nan))}) {e['forward_velocity']:.2f} m/s, "
+            f"{e['mean_distance']:.1f} m per episode, {e['falls_per_min']:.1f} falls/min"
         )
     print(f"train: saved {summary.model_path or run.run_dir}")
     return 0

@@ -167,8 +167,8 @@ def _baselines_sb3(algo: str) -> Builder:
 ALGOS: dict[str, AlgoSpec] = {
     spec.name: spec
     for spec in (
-        AlgoSpec("random", "random", None, None, False, _random),
-        AlgoSpec("hand-coded", "hand-coded gait", None, None, False, _hand_coded),
+        AlgoSpec("random", "random", ("baselines", "random.yml"), None, False, _random),
+        AlgoSpec("hand-coded", "hand-coded gait", ("baselines", "hand_coded.yml"), None, False, _hand_coded),
         AlgoSpec(
             "balanced-gait",
             "balanced gait (SIMBICON-style, no aid)",

@@ -66,6 +66,45 @@ class RunSummary:
     ladder: dict[str, Any] | None = None
 
 
+def aid_words(kps: Any) -> str:
+    """The aid level of one run or of several, in words: ``no aid`` (kp 0), ``aid kp 1500`` (N m, the mean
+    roll/pitch stiffness measured over the episodes), ``aid kp 200-1500`` over runs that differ, ``aid n/a``
+    where it was not measured.
+
+    :param kps: one kp or an iterable of them (NaN: not measured)
+    """
+    values = [float(k) for k in (kps if isinstance(kps, (list, tuple)) else [kps])]
+    measured = sorted({round(k, 1) for k in values if not math.isnan(k)})
+    if not measured:
+        return "aid n/a"
+    if measured == [0.0]:
+        return "no aid"
+    if len(measured) == 1:
+        return f"aid kp {measured[0]:g}"
+    return f"aid kp {measured[0]:g}-{measured[-1]:g}"
+
+
+def env_aid_words(env_kwargs: dict[str, Any], curriculum: bool = False) -> str:
+    """The aid level a run's env is built with, in words, before anything is measured.
+
+    :param env_kwargs: the env's keyword arguments (the env's default: no aid; kp 1500 N m when on)
+    :param curriculum: an ``AssistCurriculum`` lowers the aid during training
+    """
+    if not env_kwargs.get("balance_assist", False):
+        return "no aid"
+    words = f"aid kp {float(env_kwargs.get('assist_kp', 1500.0)):g}"
+    return words + ", lowered by AssistCurriculum" if curriculum else words
+
+
+def run_aid_kp(summary: RunSummary) -> float:
+    """The aid level a run was judged at: its evaluation's mean kp, else its training's (NaN if neither).
+
+    :param summary: the run
+    """
+    source = summary.evaluation if summary.evaluation else summary.train
+    return float((source or {}).get("assist_kp", math.nan))
+
+
 def summary_dict(summary: WalkingSummary) -> dict[str, Any]:
     """A ``WalkingSummary`` as plain floats (numpy scalars do not go into JSON), its gait flattened:
     ``gait`` (the word), ``gait_reason``, ``gait_contact_rate`` and ``gait_<figure>`` (None where n/a).

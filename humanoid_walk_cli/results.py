@@ -11,7 +11,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from humanoid_walk_cli.gait_results import GAIT_COLUMNS, gait_heading, gait_word, legend, reference_row
-from humanoid_walk_cli.records import RunSummary
+from humanoid_walk_cli.records import RunSummary, aid_words, run_aid_kp
 from humanoid_walk_cli.stats import INTERVAL_NOTE, bootstrap_ci
 
 _NAN = math.nan
@@ -95,6 +95,7 @@ class Row:
     :param interrupted: runs stopped early
     :param stats: per column key (``COLUMNS`` and ``GAIT_COLUMNS``), (IQM, 95% bootstrap low, high) over seeds
     :param gait: the evaluation's biomechanical gait word over the seeds (``gait_results.gait_word``)
+    :param aid: the aid level the runs were judged at, in words (``records.aid_words``: "no aid", "aid kp 1500")
     """
 
     env_id: str
@@ -104,6 +105,7 @@ class Row:
     interrupted: int
     stats: dict[str, tuple[float, float, float]]
     gait: str = "n/a"
+    aid: str = "aid n/a"
 
 
 def rows(runs: Sequence[RunSummary], labels: dict[str, str]) -> list[Row]:
@@ -122,7 +124,8 @@ def rows(runs: Sequence[RunSummary], labels: dict[str, str]) -> list[Row]:
             point, low, high = bootstrap_ci([column.value(r) for r in group])
             stats[column.key] = (float(point), float(low), float(high))
         interrupted = sum(r.interrupted for r in group)
-        out.append(Row(env_id, algo, labels.get(algo, algo), len(group), interrupted, stats, gait_word(group)))
+        aid = aid_words([run_aid_kp(r) for r in group])
+        out.append(Row(env_id, algo, labels.get(algo, algo), len(group), interrupted, stats, gait_word(group), aid))
     return out
 
 
@@ -133,11 +136,11 @@ def write_csv(table: Sequence[Row], path: pathlib.Path) -> pathlib.Path:
         writer = csv.writer(stream)
         columns = (*COLUMNS, *GAIT_COLUMNS)
         stems = [f"{c.key}_{s}" for c in columns for s in ("iqm", "ci_low", "ci_high")]
-        writer.writerow(["env_id", "algo", "seeds", "interrupted", "eval_gait", *stems])
+        writer.writerow(["env_id", "algo", "aid", "seeds", "interrupted", "eval_gait", *stems])
         for row in table:
             values = [v for c in columns for v in row.stats[c.key]]
             cells = ["n/a" if math.isnan(v) else f"{v:.6g}" for v in values]
-            writer.writerow([row.env_id, row.algo, row.seeds, row.interrupted, row.gait, *cells])
+            writer.writerow([row.env_id, row.algo, row.aid, row.seeds, row.interrupted, row.gait, *cells])
     return path
 
 
@@ -158,17 +161,17 @@ def markdown(table: Sequence[Row], header: str = "") -> str:
     lines = [header.rstrip(), ""] if header else []
     for env_id in dict.fromkeys(r.env_id for r in table):
         lines += [f"### {env_id}", ""]
-        lines.append("| agent | seeds | eval gait | " + " | ".join(c.heading for c in COLUMNS) + " |")
-        lines.append("|---|---|---|" + "---|" * len(COLUMNS))
+        lines.append("| agent | aid | seeds | eval gait | " + " | ".join(c.heading for c in COLUMNS) + " |")
+        lines.append("|---|---|---|---|" + "---|" * len(COLUMNS))
         for row in (r for r in table if r.env_id == env_id):
             seeds = f"{row.seeds}" + (f" ({row.interrupted} interrupted)" if row.interrupted else "")
             cells = [_cell(*row.stats[c.key], c.digits) for c in COLUMNS]
-            lines.append(f"| {row.label} | {seeds} | {row.gait} | " + " | ".join(cells) + " |")
+            lines.append(f"| {row.label} | {row.aid} | {seeds} | {row.gait} | " + " | ".join(cells) + " |")
         lines += ["", f"Gait in evaluation, {env_id}:", "", gait_heading(), "|---|---|" + "---|" * len(GAIT_COLUMNS)]
         lines.append(reference_row())
         for row in (r for r in table if r.env_id == env_id):
             cells = [_cell(*row.stats[c.key], c.digits) for c in GAIT_COLUMNS]
-            lines.append(f"| {row.label} | {row.gait} | " + " | ".join(cells) + " |")
+            lines.append(f"| {row.label} ({row.aid}) | {row.gait} | " + " | ".join(cells) + " |")
         lines += ["", legend(), ""]
     lines.append(f"Each cell: {INTERVAL_NOTE}.")
     return "\n".join(lines) + "\n"

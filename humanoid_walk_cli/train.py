@@ -36,8 +36,6 @@ if TYPE_CHECKING:
 # build envs and agents, so that bad input is refused at once.
 #: Agent steps when neither ``-n`` nor the agent's YAML gives a budget (one aided episode is 1,000).
 DEFAULT_TIMESTEPS = 10_000
-#: The aid the paper's tree agent relied on ("constrained to not fall down") and findings.md needed.
-DEFAULT_ENV_KWARGS: dict[str, Any] = {"balance_assist": True}
 
 
 @dataclass
@@ -133,7 +131,9 @@ def prepare(config: TrainConfig) -> PreparedRun:
     run_settings.env_id = config.env_id
     if run_settings.env_wrapper is None:
         run_settings.env_wrapper = spec.default_wrapper
-    env_kwargs = normalise_env_kwargs({**DEFAULT_ENV_KWARGS, **run_settings.env_kwargs, **config.env_kwargs})
+    env_kwargs = normalise_env_kwargs({**run_settings.env_kwargs, **config.env_kwargs})
+    # No aid is added here: the env's default holds (no aid) unless the agent's YAML entry (every v0 entry
+    # that needs the aid says so) or --env-kwargs asks for it.
     if config.n_envs is not None:
         run_settings.n_envs = config.n_envs
     if run_settings.n_envs is None:

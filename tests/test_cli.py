@@ -50,7 +50,10 @@ def test_tiny_compare_writes_every_file_with_every_agent(tmp_path: pathlib.Path)
     assert {(r["env_id"], r["algo"]) for r in rows} == pairs
     # Every agent's gait has its biomechanical word (n/a when the evaluation was too short for a stride).
     assert all(r["eval_gait"] in ("walk", "run", "hop", "skip", "n/a") for r in rows), [r["eval_gait"] for r in rows]
+    # Every row names its aid level: on v0 every agent's YAML entry asks for the aid (kp 1500).
+    assert {r["aid"] for r in rows} == {"aid kp 1500"}, [r["aid"] for r in rows]
     markdown = (out / "results.md").read_text()
+    assert "| agent | aid | seeds |" in markdown and "| aid kp 1500 |" in markdown
     assert "the aid ladder" in markdown and "| kp (N m) |" in markdown
     assert all(r["ladder_lowest_walking_kp_iqm"] in ("nan", "n/a") for r in rows)  # nobody walks without the aid
     for spec in ALGOS.values():
@@ -70,6 +73,39 @@ def test_tiny_compare_writes_every_file_with_every_agent(tmp_path: pathlib.Path)
             assert (run_dir / "intervals.csv").read_text().count("\n") > 1  # at least one interval
             assert (run_dir / f"{env_id}.zip").exists() == spec.learner
             assert any(name.startswith(f"{algo}_s0_") for name in tb_runs), (algo, tb_runs)
+
+
+# --------------------------------------------------------------------------- the aid level
+@pytest.mark.parametrize("algo", list(ALGOS))
+@pytest.mark.parametrize("env_id", ["HumanoidWalk-v0", "HumanoidWalk-v1", "HumanoidWalkSlippery-v1"])
+def test_the_cli_adds_no_aid_the_yaml_does_not_ask_for(algo: str, env_id: str) -> None:
+    """The CLI's default is the env's (no aid); every v0 YAML entry that needs the aid says so."""
+    from humanoid_walk_cli.hyperparams import read_entry
+    from humanoid_walk_cli.train import TrainConfig, prepare
+
+    spec = ALGOS[algo]
+    if not spec.supports(env_id):
+        pytest.skip(f"{algo} does not act in {env_id}")
+    entry = read_entry(spec.hyperparams_path(), env_id)
+    run = prepare(TrainConfig(algo=algo, env_id=env_id, log_folder="/nonexistent-logs"))
+    if env_id.endswith("-v0"):
+        assert entry["env_kwargs"]["balance_assist"] is True, (algo, env_id)  # said, not added
+    assert run.env_kwargs.get("balance_assist", False) == (entry.get("env_kwargs") or {}).get("balance_assist", False)
+    if env_id.endswith("-v1"):
+        assert not run.env_kwargs.get("balance_assist", False), (algo, env_id, run.env_kwargs)
+    unaided = prepare(TrainConfig(algo=algo, env_id=env_id, env_kwargs={"balance_assist": False}, log_folder="/x"))
+    assert unaided.env_kwargs["balance_assist"] is False
+
+
+def test_aid_words_name_the_level() -> None:
+    from humanoid_walk_cli.records import aid_words, env_aid_words
+
+    assert aid_words(0.0) == "no aid" and aid_words([1500.0, 1500.0]) == "aid kp 1500"
+    assert aid_words([200.0, 1500.0, float("nan")]) == "aid kp 200-1500" and aid_words(float("nan")) == "aid n/a"
+    assert env_aid_words({}) == "no aid" and env_aid_words({"balance_assist": True}) == "aid kp 1500"
+    assert env_aid_words({"balance_assist": True, "assist_kp": 300}, curriculum=True) == (
+        "aid kp 300, lowered by AssistCurriculum"
+    )
 
 
 # --------------------------------------------------------------------------- train, enjoy
@@ -102,6 +138,8 @@ def test_train_on_two_subprocess_envs(tmp_path: pathlib.Path, algo: str) -> None
     assert {p.name for p in run_dir.glob("*.monitor.csv")} == {"0.monitor.csv", "1.monitor.csv"}
     summary = json.loads((run_dir / "summary.json").read_text())
     assert summary["evaluation"] is not None and summary["control_steps"] >= 100
+    # The console names the aid level of training and evaluation.
+    assert "on HumanoidWalk-v0 (aid kp 1500)" in result.stdout and "train: evaluation (aid kp 1500)" in result.stdout
 
 
 def test_enjoy_records_a_video_headless(tmp_path: pathlib.Path) -> None:

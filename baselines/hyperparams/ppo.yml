@@ -53,9 +53,12 @@ HumanoidWalk-v0-weaning:
     patience: 60000
     collapse_length: 150
 
-# v1 (body humanoid17_v1): the same settings, not yet tuned for the new body.
-HumanoidWalk-v1:
+# v1 (body humanoid17_v1): the same settings, not yet tuned for the new body, but with the env's default
+# of no aid (v1 is the body built to walk without it; --env-kwargs balance_assist:true adds it).
+HumanoidWalk-v1: &humanoid_v1
   <<: *humanoid
+  env_kwargs:
+    balance_assist: false
 
 HumanoidWalkSlippery-v1:
-  <<: *humanoid
+  <<: *humanoid_v1

@@ -75,7 +75,7 @@ def run_trial_run(trial: Any) -> float:
     :param trial: a claimed trial of the comparison's study
     :return: the run's greedy evaluation velocity (else its final training interval's; 0 if neither)
     """
-    from humanoid_walk_cli.records import INTERVALS_FILE, read_intervals
+    from humanoid_walk_cli.records import INTERVALS_FILE, aid_words, read_intervals, run_aid_kp
     from humanoid_walk_cli.train import TrainConfig, execute, prepare
 
     run = prepare(TrainConfig(**trial.user_attrs[RUN_ATTR]))
@@ -85,7 +85,8 @@ def run_trial_run(trial: Any) -> float:
     trial.set_user_attr(SUMMARY_ATTR, _json_safe(dataclasses.asdict(summary)))
     trial.set_user_attr(INTERVALS_ATTR, _json_safe(read_intervals(run.run_dir / INTERVALS_FILE)))
     name = f"{summary.algo} on {summary.env_id}, seed {summary.seed}"
-    print(f"compare: trial {trial.number}: {name}: final interval {summary.final_velocity:.2f} m/s", flush=True)
+    aid = aid_words(run_aid_kp(summary))
+    print(f"compare: trial {trial.number}: {name} ({aid}): final interval {summary.final_velocity:.2f} m/s", flush=True)
     for value in ((summary.evaluation or {}).get("forward_velocity", math.nan), summary.final_velocity):
         if not math.isnan(value):
             return float(value)

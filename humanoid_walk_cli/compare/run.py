@@ -21,7 +21,7 @@ from humanoid_walk_cli.algos import ALGOS, get_algo
 from humanoid_walk_cli.envs import COMPARE_ENV_IDS, check_env_id, make_env
 from humanoid_walk_cli.ladder import DEFAULT_LEVELS, QUICK_LEVELS, pooled_ladders
 from humanoid_walk_cli.parsing import UsageError
-from humanoid_walk_cli.records import INTERVALS_FILE, RunSummary, read_intervals
+from humanoid_walk_cli.records import INTERVALS_FILE, RunSummary, aid_words, read_intervals, run_aid_kp
 from humanoid_walk_cli.results import rows, write_csv, write_markdown
 from humanoid_walk_cli.train import PreparedRun, TrainConfig, execute, planned_control_steps, prepare
 
@@ -273,8 +273,8 @@ def _collect(
     eval_v = (summary.evaluation or {}).get("forward_velocity", float("nan"))
     state = "interrupted" if summary.interrupted else "done"
     tqdm.write(
-        f"  {state}: {name}: final interval {summary.final_velocity:.2f} m/s, eval {eval_v:.2f} m/s, "
-        f"{summary.wall_time:.0f} s"
+        f"  {state}: {name} ({aid_words(run_aid_kp(summary))}): final interval {summary.final_velocity:.2f} m/s, "
+        f"eval {eval_v:.2f} m/s, {summary.wall_time:.0f} s"
     )
 
 

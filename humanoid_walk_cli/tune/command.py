@@ -231,7 +231,14 @@ def run_tune(args: argparse.Namespace) -> int:
         purpose.pop(private)
     study = create_or_join(handle, purpose, lambda s: _queue_empty_trials(s, plan.n_trials))
     size = extend_queue(study, plan.n_trials, _queue_empty_trials)
-    print(f"tune: study {plan.study_name!r} in {plan.storage_url}: {size} trials, {args.jobs} process(es) here")
+    from humanoid_walk_cli.records import env_aid_words
+
+    run = plan.config.prepare({}, None)
+    aid = env_aid_words(run.env_kwargs, run.settings.assist_curriculum is not None)
+    print(
+        f"tune: study {plan.study_name!r} in {plan.storage_url}: {size} trials of {plan.config.algo} on "
+        f"{plan.config.env_id} ({aid}), {args.jobs} process(es) here"
+    )
     try:
         if args.jobs == 1:
             _work(plan)
@@ -251,7 +258,7 @@ def run_tune(args: argparse.Namespace) -> int:
     if best is None:
         print(f"tune: no trial completed ({tally})")
         return 1
-    print(f"tune: {tally}; best trial {best.number}: {best.value:.3f} m/s; hyperparameters -> {plan.output}")
+    print(f"tune: {tally}; best trial {best.number}: {best.value:.3f} m/s ({aid}); hyperparameters -> {plan.output}")
     if study.get_trials(deepcopy=False, states=UNFINISHED):
         # A worker process died before the study was done (its trials go stale and are rerun).
         print("tune: the study is not finished (a worker stopped early); run the command again to finish it")
