@@ -319,3 +319,44 @@ def test_controller_commands_append_the_phase_and_record_the_controller():
     assert info["controller_actions"].shape == (5, 17)
     np.testing.assert_allclose(info["controller_observations"][:, -1], np.arange(5) / 60, atol=1e-6)
     env.close()
+
+
+class InfoRecorder(gym.Wrapper):
+    """Keeps every control step's info, between a repeating wrapper and the env."""
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        self.infos: list[dict] = []
+
+    def step(self, action):
+        out = self.env.step(action)
+        self.infos.append(out[-1])
+        return out
+
+
+@pytest.mark.parametrize("wrapper", ["commands", "postures"])
+def test_repeating_wrappers_pass_means_over_the_repeat_of_the_aid(wrapper):
+    """The aid's torque, |roll/pitch torque| and power of a decision are means over its control steps, not
+    the last step's figures (ControllerCommandActions passed on the last step's, and no tilt torque)."""
+    from baselines.gait_commands import wrap_gait_commands
+
+    recorder = InfoRecorder(make_env())
+    if wrapper == "commands":
+        env = wrap_gait_commands(recorder, controller="hand-coded", decision_interval=6)
+    else:
+        env = PostureActions(recorder, decision_interval=6)
+    env.reset(seed=0)
+    for _ in range(8):
+        recorder.infos.clear()
+        _, _, terminated, _, info = env.step(1)
+        steps = recorder.infos
+        assert info["control_steps"] == len(steps) == 6
+        torques = np.array([s["assist_torque"] for s in steps])
+        np.testing.assert_allclose(info["assist_torque"], torques.mean(axis=0), rtol=1e-12)
+        tilt = np.hypot(torques[:, 0], torques[:, 1]).mean()
+        assert info["assist_tilt_torque"] == pytest.approx(tilt, rel=1e-12)
+        for key in ("assist_power", "assist_positive_power", "mechanical_power", "x_velocity"):
+            assert info[key] == pytest.approx(np.mean([s[key] for s in steps]), rel=1e-12, abs=1e-12), key
+        assert not terminated
+    assert np.ptp(torques[:, 1]) > 1.0  # the torque changes within a repeat: the last step's is not the mean
+    env.close()

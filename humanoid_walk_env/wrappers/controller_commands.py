@@ -17,6 +17,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from humanoid_walk_env.wrappers.repeat_means import RepeatMeans
 from humanoid_walk_env.wrappers.scaled_controller_actions import PHASE_NAME
 from humanoid_walk_env.wrappers.target_stepper import check_positive_int
 
@@ -201,14 +202,14 @@ class ControllerCommandActions(gym.Wrapper, gym.utils.RecordConstructorArgs):
             raise ValueError(f"action {action!r} is not in the action space {self.action_space}")
         self.command = int(action)
         self.controller.set_command(self.commands[self.command])
-        total_reward = power = x_velocity = 0.0
-        n = 0
+        total_reward = 0.0
+        means = RepeatMeans()
         obs = self._last_obs
         terminated = truncated = False
         info: dict[str, Any] = {}
         seen: list[np.ndarray] = []
         done: list[np.ndarray] = []
-        while n < self.decision_interval:
+        while means.n < self.decision_interval:
             if self.record_controller:
                 seen.append(self._observation(obs))
             env_action, self._controller_state = self.controller.predict(
@@ -219,19 +220,12 @@ class ControllerCommandActions(gym.Wrapper, gym.utils.RecordConstructorArgs):
                 done.append(np.asarray(env_action, dtype=np.float32))
             obs, reward, terminated, truncated, info = self.env.step(env_action)
             total_reward += float(reward)
-            power += float(info.get("mechanical_power", 0.0))
-            x_velocity += float(info.get("x_velocity", 0.0))
-            n += 1
+            means.add(info)
             if terminated or truncated:
                 break
         self._last_obs = obs
-        info = {
-            **info,
-            "control_steps": n,
-            "mechanical_power": power / n,
-            "x_velocity": x_velocity / n,
-            "command": self.command,
-        }
+        # Means over the repeat (the aid's torque and power included), not the last control step's figures.
+        info = {**means.info(info), "command": self.command}
         if self.record_controller:
             info["controller_observations"] = np.stack(seen)
             info["controller_actions"] = np.stack(done)

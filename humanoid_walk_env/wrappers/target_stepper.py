@@ -2,20 +2,18 @@
 control step, one agent decision held for ``decision_interval`` control steps.
 
 Gymnasium's ``RepeatAction`` is not reused for the repeat: it returns only the last step's info, and
-the walking metrics need the whole repeat (its energy and how many control steps it spanned). Here
-``info["control_steps"]`` is that count and ``mechanical_power`` / ``x_velocity`` are means over it, as are
-the balance aid's ``assist_power``, ``assist_positive_power``, ``assist_torque`` and ``assist_tilt_torque``
-(the mean of ``|(tau_x, tau_y)|``: the norm of the mean torque would hide a torque that changes sign).
+the walking metrics need the whole repeat; ``info`` holds its means (``repeat_means.RepeatMeans``).
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any, SupportsFloat
 
 import gymnasium as gym
 import numpy as np
+
+from humanoid_walk_env.wrappers.repeat_means import RepeatMeans
 
 
 def check_positive_int(name: str, value: int) -> int:
@@ -97,38 +95,21 @@ class TargetStepper(gym.Wrapper):
         if not self.action_space.contains(np.asarray(action, dtype=self.action_space.dtype)):
             raise ValueError(f"action {action!r} is not in the action space {self.action_space}")
         total_reward = 0.0
-        power = 0.0
-        x_velocity = 0.0
-        assist_power = assist_positive = tilt = tx = ty = tz = 0.0
-        n = 0
+        means = RepeatMeans()
         obs = self._last_obs
         terminated = truncated = False
         info: dict[str, Any] = {}
-        while n < self.decision_interval:
+        while means.n < self.decision_interval:
             self._move_targets(action, obs)
             np.clip(self.targets, self.joint_lower, self.joint_upper, out=self.targets)
             env_action = np.clip(self._base.target_to_action(self.targets), -1.0, 1.0).astype(np.float32)
             obs, reward, terminated, truncated, info = self.env.step(env_action)
             self._after_control_step(obs)
             total_reward += float(reward)
-            power += float(info.get("mechanical_power", 0.0))
-            x_velocity += float(info.get("x_velocity", 0.0))
-            torque = info.get("assist_torque")
-            if torque is not None:
-                tx, ty, tz = tx + torque[0], ty + torque[1], tz + torque[2]
-                tilt += math.hypot(torque[0], torque[1])
-                assist_power += info["assist_power"]
-                assist_positive += info["assist_positive_power"]
-            n += 1
+            means.add(info)
             if terminated or truncated:
                 break
-        info = {**info, "control_steps": n, "mechanical_power": power / n, "x_velocity": x_velocity / n}
-        if "assist_torque" in info:
-            info["assist_torque"] = (tx / n, ty / n, tz / n)
-            info["assist_tilt_torque"] = tilt / n
-            info["assist_power"] = assist_power / n
-            info["assist_positive_power"] = assist_positive / n
-        return self._observation(obs), total_reward, terminated, truncated, info
+        return self._observation(obs), total_reward, terminated, truncated, means.info(info)
 
     # Hooks. ``_last_obs`` is the inner env's latest observation, the controller's input.
     def _on_reset(self, obs: np.ndarray) -> None:
