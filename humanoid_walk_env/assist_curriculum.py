@@ -7,10 +7,10 @@ current level: they last long enough and walk fast enough. It reaches the envs t
 ``VecEnv.env_method("set_assist", ...)``, so it works through wrappers and subprocesses, and with every
 agent that trains by SB3's ``learn`` (PartitionTreeQ, NNDelayedQ, DQN, PPO).
 
-Each env switches to a new level at its next episode end (between episodes, never mid-episode), and
-only episodes that ran wholly at the current level count towards its criterion. The state travels with
-the model (``model.assist_curriculum_state``, saved by SB3's ``save``), so a loaded model resumes at the
-level it reached.
+Each env switches to a new level at its next episode end (between episodes, never mid-episode, a resumed
+``learn`` included), and only episodes that ran wholly at the current level count towards its criterion.
+The state travels with the model (``model.assist_curriculum_state``, saved by SB3's ``save``), the
+exploration boost included, so a loaded model resumes at the level it reached, with its boost.
 """
 
 from __future__ import annotations
@@ -31,21 +31,38 @@ KEY_ASSIST_KP = "walk/assist_kp"
 
 class ExplorationBoost:
     """An exploration schedule raised after a level change: ``max(base(p), boost)`` with the boost falling
-    linearly to 0 over ``span`` of training progress. Picklable, so a model saved mid-boost loads.
+    linearly to 0 over ``steps`` agent steps from ``start_step``.
+
+    It counts agent steps (``clock()``, the model's ``num_timesteps``), not the progress its caller passes:
+    agents map progress differently (NNDelayedQ's schedule runs on phase 2's progress, SB3's on the whole
+    run's), and steps mean the same to all. The clock is not pickled: without it (a model loaded without
+    its curriculum) it is the base schedule; ``AssistCurriculum`` re-installs the boost when training resumes.
 
     :param base: the agent's own schedule (progress remaining -> epsilon)
     :param boost: epsilon right after the change
-    :param start: progress remaining at the change
-    :param span: progress over which the boost fades
+    :param start_step: the agent step count at the change
+    :param steps: agent steps over which the boost fades
+    :param clock: returns the agent's step count now
     """
 
-    def __init__(self, base: Callable[[float], float], boost: float, start: float, span: float) -> None:
-        self.base, self.boost, self.start, self.span = base, float(boost), float(start), max(float(span), 1e-12)
+    def __init__(
+        self, base: Callable[[float], float], boost: float, start_step: int, steps: int, clock: Callable[[], int]
+    ) -> None:
+        self.base, self.boost = base, float(boost)
+        self.start_step, self.steps, self.clock = int(start_step), max(int(steps), 1), clock
+
+    def boost_now(self) -> float:
+        """The boost's epsilon now (0 once faded, or without a clock)."""
+        if self.clock is None:
+            return 0.0
+        elapsed = max(int(self.clock()) - self.start_step, 0)
+        return self.boost * max(0.0, 1.0 - elapsed / self.steps)
 
     def __call__(self, progress_remaining: float) -> float:
-        elapsed = max(self.start - progress_remaining, 0.0)
-        faded = self.boost * max(0.0, 1.0 - elapsed / self.span)
-        return max(float(self.base(progress_remaining)), faded)
+        return max(float(self.base(progress_remaining)), self.boost_now())
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {**self.__dict__, "clock": None}  # the clock is a bound method of the model: not saved
 
 
 def _check_fraction(name: str, value: float, low_open: bool = True, high_open: bool = True) -> float:
@@ -152,6 +169,8 @@ class AssistCurriculum(BaseCallback):
         saved = getattr(self.model, STATE_ATTRIBUTE, None)
         if saved:
             self.state = dict(saved)  # resume where the saved model stopped
+            if self.state.get("boost_start_step") is not None:
+                self._install_boost()  # a loaded model's schedule is rebuilt without it
         elif not self.state:
             if not env.has_attr("set_assist"):
                 raise ValueError("AssistCurriculum needs HumanoidWalkEnv envs (they have set_assist)")
@@ -177,13 +196,23 @@ class AssistCurriculum(BaseCallback):
         self._distance = np.zeros(n_envs)
         # The kp each env's running episode started with: envs switch at their own next episode end.
         self._episode_kp = np.asarray(env.get_attr("assist_kp"), dtype=np.float64)
-        self._apply_to_all()
+        # An env whose episode has begun (a resumed learn does not reset the envs) keeps its gains to the
+        # end of that episode; one that has just been reset takes the level now.
+        for i in np.flatnonzero(self._at_episode_start()):
+            self.training_env.env_method("set_assist", self.kp, self.kd_ratio * self.kp, indices=[int(i)])
+            self._episode_kp[i] = self.kp
         self._save_state()
 
-    def _apply_to_all(self) -> None:
-        kp = self.kp
-        self.training_env.env_method("set_assist", kp, self.kd_ratio * kp)
-        self._episode_kp[:] = kp
+    def _at_episode_start(self) -> np.ndarray:
+        """Per env, True where no control step of the running episode has been taken (TimeLimit's count);
+        without a TimeLimit, True only when this ``learn`` reset the envs (``reset_num_timesteps``)."""
+        env = self.training_env
+        try:
+            elapsed = env.get_attr("_elapsed_steps")
+        except AttributeError:
+            reset = bool((self.locals or {}).get("reset_num_timesteps", False))
+            return np.full(env.num_envs, reset)
+        return np.array([not e for e in elapsed], dtype=bool)  # None (never stepped) or 0
 
     def _save_state(self) -> None:
         setattr(self.model, STATE_ATTRIBUTE, dict(self.state))
@@ -222,8 +251,9 @@ class AssistCurriculum(BaseCallback):
             and velocity >= self.min_velocity
             and (self.velocity_fraction == 0.0 or velocity >= self.velocity_fraction * s["best_velocity"])
         )
-        if met:
-            self._save_walker()
+        if met and not s.get("level_saved", False):
+            self._save_walker()  # once per visit of a level (at kp 0 the window is met again every episode)
+            s["level_saved"] = True
         if met and s["kp"] > 0.0:
             s["lowest_met_kp"] = min(s["lowest_met_kp"], s["kp"])
             lower = s["kp"] * self.factor
@@ -250,6 +280,7 @@ class AssistCurriculum(BaseCallback):
     def _change(self, kp: float, stage: int, why: str) -> None:
         s = self.state
         s.update(kp=float(kp), stage=int(stage), best_velocity=-math.inf, stage_start=s["control_steps"])
+        s["level_saved"] = False
         s["history"] = [*s["history"], [int(s["control_steps"]), float(kp)]]
         self._episodes.clear()
         if why == "lowered" and self.exploration_boost > 0.0:
@@ -259,11 +290,22 @@ class AssistCurriculum(BaseCallback):
             print(f"AssistCurriculum: aid {why} to kp {kp:.0f} N m at {s['control_steps']} control steps")
 
     def _boost_exploration(self) -> None:
+        if getattr(self.model, "exploration_schedule", None) is None:
+            return
+        self.state["boost_start_step"] = int(self.model.num_timesteps)
+        self.state["boost"] = [self.exploration_boost, self.boost_steps]
+        self._install_boost()
+
+    def _install_boost(self) -> None:
+        """Raise the model's schedule by the boost of the state (saved with the model, so it survives a load)."""
         model = self.model
         schedule = getattr(model, "exploration_schedule", None)
         if schedule is None:
             return
         base = schedule.base if isinstance(schedule, ExplorationBoost) else schedule
-        total = max(int(getattr(model, "_total_timesteps", 0) or 0), 1)
-        start = float(getattr(model, "_current_progress_remaining", 1.0))
-        model.exploration_schedule = ExplorationBoost(base, self.exploration_boost, start, self.boost_steps / total)
+        boost, steps = self.state["boost"]
+
+        def clock() -> int:
+            return int(model.num_timesteps)
+
+        model.exploration_schedule = ExplorationBoost(base, boost, self.state["boost_start_step"], steps, clock)

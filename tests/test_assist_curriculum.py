@@ -7,9 +7,9 @@ from __future__ import annotations
 import math
 
 import gymnasium as gym
-import numpy as np
 import pytest
 from stable_baselines3 import DQN, PPO
+from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 import humanoid_walk_env  # noqa: F401
@@ -29,15 +29,27 @@ def _ppo(venv) -> PPO:
     return PPO("MlpPolicy", venv, n_steps=64, batch_size=32, n_epochs=1, seed=0, device="cpu")
 
 
+class Record(BaseCallback):
+    """Per step: the agent's step count, its exploration rate and the envs' aid kp."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.rows: list[tuple[int, float, list[float]]] = []
+
+    def _on_step(self) -> bool:
+        rate = float(getattr(self.model, "exploration_rate", math.nan))
+        self.rows.append((self.model.num_timesteps, rate, list(self.training_env.get_attr("assist_kp"))))
+        return True
+
+
 def test_lowers_by_its_factor_when_the_criterion_holds_and_goes_to_zero_below_the_floor(tmp_path):
     venv = DummyVecEnv([_short_env])
     curriculum = AssistCurriculum(factor=0.5, floor=200.0, save_path=str(tmp_path), **ALWAYS)
     model = _ppo(venv)
     model.learn(64 * 3, callback=curriculum)
     kps = [kp for _, kp in curriculum.state["history"]]
-    # 1500 -> 750 -> 375 -> 187.5 < floor -> 0, then it stays at 0: never below.
-    assert kps[:5] == [1500.0, 750.0, 375.0, 0.0, 0.0][: len(kps[:5])] and len(kps) >= 4
-    assert min(kps) == 0.0 and all(kp >= 0.0 for kp in kps)
+    # 1500 -> 750 -> 375 -> 187.5 < floor -> 0, then it stays at 0 (met there, it has nowhere lower to go).
+    assert kps == [1500.0, 750.0, 375.0, 0.0]
     assert curriculum.lowest_kp == 0.0
     assert venv.get_attr("assist_kp") == [curriculum.kp]
     assert venv.get_attr("assist_kd") == [curriculum.kp * 0.1]
@@ -45,6 +57,12 @@ def test_lowers_by_its_factor_when_the_criterion_holds_and_goes_to_zero_below_th
     assert {p.name for p in tmp_path.iterdir()} >= {"assist_kp_1500.zip", "assist_kp_750.zip", "assist_kp_0.zip"}
     kept = PPO.load(tmp_path / "assist_kp_750.zip", device="cpu")
     assert getattr(kept, STATE_ATTRIBUTE)["kp"] == 750.0
+    # kp 0's walker is the first that met the criterion there (one 20-step episode after the lowering),
+    # not re-saved after every later episode at kp 0.
+    reached_zero = curriculum.state["history"][-1][0]
+    assert curriculum.state["control_steps"] >= reached_zero + 60  # several episodes at kp 0 followed
+    weaned = getattr(PPO.load(tmp_path / "assist_kp_0.zip", device="cpu"), STATE_ATTRIBUTE)
+    assert weaned["kp"] == 0.0 and weaned["control_steps"] == reached_zero + 20
     venv.close()
 
 
@@ -66,9 +84,32 @@ def test_raises_the_aid_back_one_stage_on_a_collapse():
         "stage_start": 0, "control_steps": 0, "history": [[0, 1500.0], [0, 500.0]],
     })  # fmt: skip
     curriculum = AssistCurriculum(factor=0.5, min_episode_length=600, window=1, patience=40, collapse_length=100)
-    model.learn(64, callback=curriculum)
-    assert curriculum.state["history"][2][1] == 1000.0  # 500 / 0.5: one stage up
-    assert curriculum.kp <= 1500.0  # never above where it started
+    model.learn(64 * 3, callback=curriculum)
+    # 500 / 0.5: one stage up after patience, then 1000 / 0.5 = 2000 is capped at the start, 1500, and stays.
+    assert [kp for _, kp in curriculum.state["history"]] == [1500.0, 500.0, 1000.0, 1500.0]
+    assert venv.get_attr("assist_kp") == [1500.0]
+    venv.close()
+
+
+def test_a_resumed_learn_keeps_the_running_episodes_gains_to_its_end():
+    """A second ``learn`` (reset_num_timesteps=False) does not reset the envs: the new level waits for the
+    running episode's end (it used to be set at once, mid-episode)."""
+    venv = DummyVecEnv([_short_env])
+    model = _ppo(venv)
+    model.learn(64)
+    left = 20 - venv.get_attr("_elapsed_steps")[0]
+    assert 0 < left < 20  # mid-episode (20-step episodes, the random policy may fall sooner: at most left)
+    setattr(model, STATE_ATTRIBUTE, {
+        "kp": 500.0, "start_kp": 1500.0, "lowest_met_kp": 500.0, "stage": 3, "best_velocity": -math.inf,
+        "stage_start": 0, "control_steps": 0, "history": [[0, 1500.0], [0, 500.0]],
+    })  # fmt: skip
+    record = Record()
+    curriculum = AssistCurriculum(min_episode_length=10_000, window=1, patience=0)
+    model.learn(64, callback=[curriculum, record], reset_num_timesteps=False)
+    kps = [kp[0] for _, _, kp in record.rows]
+    # The running episode keeps 1500 to its end (its last step's callback switches the env), then 500.
+    switch = kps.index(500.0)
+    assert 0 < switch < left and kps[:switch] == [1500.0] * switch and set(kps[switch:]) == {500.0}
     venv.close()
 
 
@@ -103,7 +144,49 @@ def test_works_through_subprocesses_and_wrappers_with_dqn():
     kps = venv.get_attr("assist_kp")
     assert all(kp <= 1500.0 for kp in kps) and min(kps) < 1500.0
     assert isinstance(model.exploration_schedule, ExplorationBoost)
-    assert model.exploration_rate > 0.02  # the boost raised epsilon after the last lowering
+    start = curriculum.state["boost_start_step"]
+    assert 0 < start <= model.num_timesteps  # agent steps (both envs') at the last lowering
+    # DQN sets epsilon after each step, from the steps taken so far.
+    faded = 0.5 * max(0.0, 1.0 - (model.num_timesteps - start) / 50)
+    assert model.exploration_rate == pytest.approx(max(faded, 0.02))
+    assert model.exploration_rate > 0.3
+    venv.close()
+
+
+def test_the_boost_counts_nn_delayed_q_steps_and_survives_save_and_load(tmp_path):
+    """NNDelayedQ's schedule runs on phase 2's own progress; the boost used to be set in the whole run's
+    progress and lasted about twice its steps there. It was also lost on save and load."""
+    from tree_agents import NNDelayedQ
+    from tree_agents.nn_delayed_q import wrap_for_nn_delayed_q
+
+    def env():
+        return wrap_for_nn_delayed_q("HumanoidWalk-v0", balance_assist=True, max_episode_steps=20)
+
+    venv = DummyVecEnv([env])
+    model = NNDelayedQ("NNDelayedQPolicy", venv, seed=0, walking_metrics=False, imitation_chunk_size=10)
+    # One lowering, at the first episode's end (step 20, in phase 2): 1500 * 0.5 < floor 1000 -> 0.
+    curriculum = AssistCurriculum(factor=0.5, floor=1000.0, exploration_boost=0.5, boost_steps=10, **ALWAYS)
+    record = Record()
+    model.learn(100, callback=[curriculum, record], imitation_fraction=0.05)
+    assert [kp for _, kp in curriculum.state["history"]] == [1500.0, 0.0]
+    assert curriculum.state["boost_start_step"] == 20
+    rate = {n: r for n, r, _ in record.rows}  # the rate each step was taken with (set before the step)
+    assert rate[21] == pytest.approx(0.5)
+    assert rate[26] == pytest.approx(0.5 * (1 - 5 / 10))
+    assert all(rate[n] <= 0.2 for n in range(31, 101)), [rate[n] for n in range(31, 41)]  # faded: the base
+    # Saved mid-boost (boost_steps 1000 now), loaded, resumed: the boost is back.
+    curriculum.state["boost"] = [0.5, 1000]
+    curriculum._install_boost()
+    curriculum._save_state()
+    model.save(tmp_path / "m.zip")
+    loaded = NNDelayedQ.load(tmp_path / "m.zip", env=DummyVecEnv([env]))
+    assert not isinstance(loaded.exploration_schedule, ExplorationBoost)  # the agent rebuilds its schedule
+    record = Record()
+    never = AssistCurriculum(min_episode_length=10_000, window=1)
+    loaded.learn(10, callback=[never, record], reset_num_timesteps=False)
+    assert isinstance(loaded.exploration_schedule, ExplorationBoost)
+    first_step, first_rate, _ = record.rows[0]
+    assert first_rate == pytest.approx(0.5 * (1 - (first_step - 1 - 20) / 1000))
     venv.close()
 
 
@@ -141,9 +224,20 @@ def test_an_env_without_the_aid_is_refused():
     venv.close()
 
 
-def test_exploration_boost_fades_to_the_agents_own_schedule():
-    boost = ExplorationBoost(lambda p: 0.05, boost=0.4, start=0.8, span=0.1)
-    assert boost(0.8) == pytest.approx(0.4)
-    assert boost(0.75) == pytest.approx(0.2)
-    assert boost(0.6) == pytest.approx(0.05)
-    assert np.isclose(boost(0.9), 0.4)  # before the change (a resumed run): the boost, not more
+def _base_schedule(progress_remaining: float) -> float:
+    return 0.05 * progress_remaining
+
+
+def test_exploration_boost_fades_over_agent_steps_to_the_agents_own_schedule():
+    steps = [100]
+    boost = ExplorationBoost(_base_schedule, boost=0.4, start_step=100, steps=10, clock=lambda: steps[0])
+    assert boost(1.0) == pytest.approx(0.4) and boost(0.1) == pytest.approx(0.4)  # progress does not fade it
+    steps[0] = 105
+    assert boost(0.5) == pytest.approx(0.2)
+    steps[0] = 200
+    assert boost(1.0) == pytest.approx(0.05) and boost(0.5) == pytest.approx(0.025)
+    steps[0] = 90
+    assert boost(1.0) == pytest.approx(0.4)  # before the change (a resumed run): the boost, not more
+    import pickle
+
+    assert pickle.loads(pickle.dumps(boost))(1.0) == pytest.approx(0.05)  # the clock is not pickled: the base
