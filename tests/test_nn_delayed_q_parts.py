@@ -144,10 +144,28 @@ def test_episode_end_flushes_and_bootstraps_only_on_truncation(terminated, trunc
     q = np.zeros((4, 1, 1))
     q[3] = 10.0
     q_update(q, s, np.zeros((3, 1), dtype=np.int64), r, s_next, boot, alpha=1.0, gamma=0.5)
-    # add.at: the three updates of distinct states each land once.
+    # The three updates of distinct states each land once.
     np.testing.assert_allclose(q[:3, 0, 0], [7.0 + 5.0 * bootstrap] * 3)
     # The next episode starts empty.
     assert len(buffer.push(np.array([0]), np.array([[0]]), np.array([1.0]), np.array([1]), no, no)[0]) == 0
+
+
+def test_duplicate_entries_of_a_batch_move_as_sequential_steps():
+    """An episode's end releases up to ``delay`` pairs at once, here 6 in one state with the same actions:
+    they move the entry 1 - (1 - alpha)^6 of the way to their mean target; summed steps (6 alpha = 3 times
+    the TD error) went past it. Distinct entries and single ones move by alpha, as before."""
+    q = np.zeros((3, 2, 2))
+    states = np.array([0, 0, 0, 0, 0, 0, 1])
+    actions = np.array([[1, 0]] * 6 + [[1, 1]])
+    rewards = np.array([1.0, 1.0, 1.0, 3.0, 3.0, 3.0, 2.0])
+    boot = np.zeros(7, dtype=bool)
+    td = q_update(q, states, actions, rewards, np.full(7, 2), boot, alpha=0.5, gamma=0.9)
+    np.testing.assert_allclose(td[:, 0], rewards)
+    moved = 1.0 - 0.5**6
+    np.testing.assert_allclose(q[0, 0], [0.0, 2.0 * moved])  # head 0, action 1: mean target 2
+    np.testing.assert_allclose(q[0, 1], [2.0 * moved, 0.0])  # head 1, action 0
+    assert q[1, 0, 1] == 0.5 * 2.0 and q[1, 1, 1] == 0.5 * 2.0
+    assert np.all(q <= 3.0)  # never past the largest target
 
 
 def test_bad_delay_is_refused():

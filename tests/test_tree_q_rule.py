@@ -85,12 +85,19 @@ def test_refreshed_targets_use_the_current_values() -> None:
 
 
 def test_td_error_record_stays_bounded_without_log_dumps() -> None:
+    """No attribute but the tree (and the env, the policy that holds the tree and SB3's bounded episode
+    buffer) grows with training: a TD-error record that kept every error grew tenfold here."""
     model = PartitionTreeQ("TreeQPolicy", "CartPole-v1", seed=0)
+    grows = {"table", "policy", "env", "ep_info_buffer"}
+
+    def sizes() -> dict[str, int]:
+        return {k: len(pickle.dumps(v)) for k, v in model.__dict__.items() if k not in grows}
+
     model.learn(300, log_interval=None)
-    short = len(pickle.dumps(model.__dict__.get("_td_errors", (model._td_error_sum, model._td_error_count))))
+    short = sizes()
     model.learn(3000, log_interval=None)
-    long = len(pickle.dumps(model.__dict__.get("_td_errors", (model._td_error_sum, model._td_error_count))))
-    assert long == short
+    assert model.table is not None and model.table.n_leaves > 1  # it did learn (the tree grew)
+    assert sizes() == short
 
 
 class _Constant(gym.Env):
@@ -153,6 +160,31 @@ def test_save_load_keeps_traces_replay_and_queues(tmp_path: pathlib.Path, kwargs
             for (oa, aa), (ob, ab) in zip(a, b):
                 np.testing.assert_array_equal(oa, ob)
                 assert aa == ab
+
+
+def test_q_lambda_traces_on_one_leaf_move_it_as_sequential_steps() -> None:
+    """Five traced pairs aliased in one leaf (weights 0.9^k): 1 - prod(1 - alpha w_k) of the TD error, as
+    five sequential steps; the summed steps, alpha * sum(w) = 1.84 of it, went past it."""
+    from types import SimpleNamespace
+
+    venv = DummyVecEnv([lambda: _Constant(0.5, 1.0)])
+    model = PartitionTreeQ("TreeQPolicy", venv, trace_lambda=0.9, gamma=1.0, n_step=1, max_leaves=1)
+    model.learn(3)  # builds the table and the traces
+    assert model.table is not None and model._traces is not None
+    model._traces.clear()
+    model.table.q[:] = 0.0
+    for _ in range(5):
+        model._traces.push(0, np.array([0.5]), 0)
+    model._credit_trace(0, SimpleNamespace(obs=np.array([0.5]), action=0), td=1.0, alpha=0.5, greedy=True)
+    weights = 0.9 ** np.arange(1, 6)
+    assert model.table.q[0, 0] == pytest.approx(1.0 - np.prod(1.0 - 0.5 * weights))
+    assert model.table.q[0, 0] < 1.0
+    # One pair alone in its cell moves by alpha * weight * td, exactly as before.
+    model.table.q[:] = 0.0
+    model._traces.clear()
+    model._traces.push(0, np.array([0.5]), 0)
+    model._credit_trace(0, SimpleNamespace(obs=np.array([0.5]), action=0), td=0.3, alpha=0.1, greedy=True)
+    assert model.table.q[0, 0] == 0.1 * 0.3 * 0.9
 
 
 def test_q_lambda_needs_one_step_returns() -> None:

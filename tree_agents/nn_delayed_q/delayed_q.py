@@ -58,6 +58,12 @@ def q_update(
     """
     Apply the Q-learning update in place to a batch of (delayed) transitions, every head at once.
 
+    k transitions of the batch on one (state, head, action) entry move it ``1 - (1 - alpha)^k`` of the way
+    to their mean target, as k sequential steps would (``TreeQTable.update_batch`` does the same): summing
+    k steps of ``alpha`` overshoots once ``k * alpha > 1``, and an episode's end releases up to ``delay``
+    pairs at once, often in one coarse state with the same actions. One transition on an entry moves it by
+    ``alpha`` exactly, as before.
+
     :param q_table: shape (n_states, n_heads, n_actions), updated in place
     :param states: the states the actions were taken in, shape (batch,)
     :param actions: each head's action, shape (batch, n_heads)
@@ -75,8 +81,13 @@ def q_update(
     target = np.asarray(rewards, dtype=np.float64)[:, None] + gamma * next_value
     current = q_table[states[:, None], heads[None, :], actions]
     td_error = target - current
-    # add.at, so that two envs updating the same entry in one step both count.
-    np.add.at(q_table, (states[:, None], heads[None, :], actions), alpha * td_error)
+    shape = actions.shape
+    index = (np.broadcast_to(states[:, None], shape), np.broadcast_to(heads[None, :], shape), actions)
+    flat = np.ravel_multi_index(index, q_table.shape).ravel()
+    cells, inverse, counts = np.unique(flat, return_inverse=True, return_counts=True)
+    mean_td = np.bincount(inverse.ravel(), weights=td_error.ravel(), minlength=len(cells)) / counts
+    step = np.where(counts == 1, alpha, 1.0 - (1.0 - alpha) ** counts)
+    q_table.flat[cells] += step * mean_td  # cells are unique: one read-modify-write each
     return td_error
 
 

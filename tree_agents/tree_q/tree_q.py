@@ -373,7 +373,15 @@ class PartitionTreeQ(BaseAlgorithm):
         trace_obs, trace_actions, weights = self._traces.pairs(env)
         if len(trace_actions):
             leaves = self.table.tree.apply(trace_obs)
-            np.add.at(self.table.q, (leaves, trace_actions), alpha * td * weights)
+            # Several traced pairs in one (leaf, action) (aliased states: a young tree) move it as their
+            # sequential steps would, by 1 - prod(1 - alpha w) of td; summed steps overshoot td once the
+            # weights add up past 1 / alpha. A pair alone in its cell moves by alpha w td, as before.
+            flat = leaves * self.table.q.shape[1] + trace_actions
+            cells, inverse, counts = np.unique(flat, return_inverse=True, return_counts=True)
+            kept = np.ones(len(cells))
+            np.multiply.at(kept, inverse, 1.0 - alpha * weights)
+            alone = np.bincount(inverse, weights=alpha * td * weights, minlength=len(cells))
+            self.table.q.reshape(-1)[cells] += np.where(counts == 1, alone, (1.0 - kept) * td)
         self._traces.push(env, p.obs, p.action)
 
     def _replay(self, alpha: float, n: int) -> None:
