@@ -19,7 +19,7 @@ from stable_baselines3.common.vec_env import VecEnv
 
 from baselines._joint_space import JointSpace
 from humanoid_walk_env.gait_pattern import BoundGait, GaitPattern
-from humanoid_walk_env.wrappers import ControllerCommandActions
+from humanoid_walk_env.wrappers import ControllerCommandActions, WalkingReward
 
 
 def _check_command(command: Mapping[str, float], allowed: Sequence[str]) -> dict[str, float]:
@@ -124,30 +124,70 @@ DEFAULT_COMMANDS = {
 }
 
 
+#: Named action sets for BalancedGait (``commands="sustainable"``), each command relative to the controller's own
+#: default (its gains' ``default_speed``, step offsets 0), so that command 0 is BalancedGait itself on every ground
+#: (1.0 m/s on HumanoidWalk-v1, 0.5 on HumanoidWalkSlippery-v1). Rows: (target speed as a multiple of the default,
+#: ``step_offset``, ``step_offset_lateral`` in rad). Chosen from BalancedGait's measured range on training resets 0-2
+#: (docs/learners_unaided.md): x1.2 alone walks on some resets and falls on others, x1.2 with the foot reaching
+#: further forward (``step_offset`` -0.03) walks full episodes, and reaching forward alone slows the walk.
+BALANCED_COMMAND_SETS: dict[str, tuple[tuple[float, float, float], ...]] = {
+    "sustainable": (
+        (1.0, 0.0, 0.0),
+        (1.2, 0.0, 0.0),
+        (1.2, -0.03, 0.0),
+        (1.0, -0.03, 0.0),
+    ),
+}
+
+
+def balanced_commands(controller: Any, name: str) -> list[dict[str, float]]:
+    """The named command set of :data:`BALANCED_COMMAND_SETS` for one BalancedGait (its default speed).
+
+    :param controller: a ``BalancedGait`` (its ``gains.default_speed`` is command 0's speed)
+    :param name: a key of :data:`BALANCED_COMMAND_SETS`
+    """
+    if name not in BALANCED_COMMAND_SETS:
+        allowed = sorted(BALANCED_COMMAND_SETS)
+        raise ValueError(f"commands must be a sequence of mappings or one of {allowed}, got {name!r}")
+    speed = float(controller.gains.default_speed)
+    return [
+        {"target_speed": speed * factor, "step_offset": offset, "step_offset_lateral": lateral}
+        for factor, offset, lateral in BALANCED_COMMAND_SETS[name]
+    ]
+
+
 def wrap_gait_commands(
     env: gym.Env,
     controller: str = "balanced",
-    commands: Sequence[Mapping[str, float]] | None = None,
+    commands: Sequence[Mapping[str, float]] | str | None = None,
     decision_interval: int = 10,
     initial_command: int = 0,
     append_command: bool = True,
     append_phase: bool = False,
     record_controller: bool = False,
     controller_kwargs: Mapping[str, Any] | None = None,
+    reward: Mapping[str, Any] | None = None,
 ) -> ControllerCommandActions:
     """``ControllerCommandActions`` over a controller built here, for an rl-zoo3 ``env_wrapper`` entry.
 
     :param env: a HumanoidWalk env
     :param controller: ``"balanced"`` (``BalancedGait``, target speed per decision) or ``"hand-coded"``
         (:class:`CommandedGait`, cadence and stride per decision)
-    :param commands: the action set; default :data:`DEFAULT_COMMANDS` of the controller
+    :param commands: the action set; default :data:`DEFAULT_COMMANDS` of the controller; for ``"balanced"``
+        also a name of :data:`BALANCED_COMMAND_SETS` (commands relative to the controller's default speed)
     :param decision_interval: control steps per decision
     :param initial_command: the command after a reset
     :param append_command: append the current command to the observation
     :param append_phase: append the controller's cycle phase (``cycle_phase``) to the observation
     :param record_controller: put the controller's observations and actions in ``info`` (imitation)
     :param controller_kwargs: passed to the controller's constructor
+    :param reward: :class:`humanoid_walk_env.wrappers.WalkingReward`'s arguments (``target_speed``,
+        ``fall_penalty``, ...): that reward per control step, summed over each decision; None: the env's own
     """
+    if reward is not None:
+        if not isinstance(reward, Mapping):
+            raise ValueError(f"reward must be a mapping of WalkingReward's arguments or None, got {reward!r}")
+        env = WalkingReward(env, **dict(reward))
     kwargs = dict(controller_kwargs or {})
     if controller == "hand-coded":
         steered: Any = CommandedGait(env, **kwargs)
@@ -157,6 +197,10 @@ def wrap_gait_commands(
         steered = BalancedGait(env, **kwargs)
     else:
         raise ValueError(f"controller must be 'balanced' or 'hand-coded', got {controller!r}")
+    if isinstance(commands, str):
+        if controller != "balanced":
+            raise ValueError(f"commands: named sets are BalancedGait's (controller='balanced'), got {commands!r}")
+        commands = balanced_commands(steered, commands)
     return ControllerCommandActions(
         env,
         steered,

@@ -6,6 +6,7 @@ from tree_agents.common.checks import (
     check_int,
     check_learning_rate,
     check_positive,
+    check_q_init,
     check_q_learning_arguments,
 )
 from tree_agents.common.exploration import epsilon_greedy_actions, exploration_schedule, greedy_actions
@@ -16,6 +17,7 @@ __all__ = [
     "check_int",
     "check_learning_rate",
     "check_positive",
+    "check_q_init",
     "check_q_learning_arguments",
     "dump_time_logs",
     "epsilon_greedy_actions",

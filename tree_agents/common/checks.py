@@ -50,6 +50,24 @@ def check_positive(name: str, value: float) -> float:
     return float(value)
 
 
+def check_q_init(value: Any, n_actions: int | None = None) -> float | tuple[float, ...]:
+    """A fresh state's Q-values: one finite number for every action, or one per action (a bias toward some
+    actions until experience says otherwise, e.g. toward a controller's own command: the others must earn
+    their way past it).
+
+    :param value: a number or a sequence of numbers
+    :param n_actions: the number of actions a sequence must have (None: not checked yet)
+    """
+    if _is_number(value) and np.isfinite(value):
+        return float(value)
+    if isinstance(value, (list, tuple, np.ndarray)) and len(value) > 0:
+        values = tuple(value)
+        if all(_is_number(v) and np.isfinite(v) for v in values) and (n_actions is None or len(values) == n_actions):
+            return tuple(float(v) for v in values)
+    wanted = "a finite number or a sequence of finite numbers" + ("" if n_actions is None else f", {n_actions} of them")
+    raise ValueError(f"q_init must be {wanted} (one per action), got {value!r}")
+
+
 def check_learning_rate(value: Any) -> Any:
     """A tabular Q-learning step size: a number in (0, 1], or a schedule (a callable of the
     remaining progress, checked by SB3 when called). Above 1 a step overshoots its target, so

@@ -62,10 +62,11 @@ def wrap_for_nn_delayed_q(
 def wrap_commands_for_nn_delayed_q(
     env: gym.Env | str,
     controller: str = "balanced",
-    commands: Sequence[Mapping[str, float]] | None = None,
+    commands: Sequence[Mapping[str, float]] | str | None = None,
     decision_interval: int = 10,
     initial_command: int = 0,
     controller_kwargs: Mapping[str, Any] | None = None,
+    reward: Mapping[str, Any] | None = None,
     **make_kwargs: Any,
 ) -> ControllerCommandActions:
     """NNDelayedQ's env with a feedback teacher: ``ControllerCommandActions`` over the teacher (see
@@ -74,10 +75,11 @@ def wrap_commands_for_nn_delayed_q(
 
     :param env: a HumanoidWalk env or its registered id
     :param controller: ``"balanced"`` (BalancedGait, target speed) or ``"hand-coded"`` (cadence, stride)
-    :param commands: the command set; default the controller's
+    :param commands: the command set, or a named one (``"sustainable"``); default the controller's
     :param decision_interval: control steps per Q decision
     :param initial_command: the command after a reset, the teacher's own in phase 1
     :param controller_kwargs: passed to the controller's constructor
+    :param reward: ``WalkingReward``'s arguments (None: the env's own reward)
     :param make_kwargs: passed to ``gymnasium.make`` when ``env`` is an id
     """
     if isinstance(env, str):
@@ -95,6 +97,7 @@ def wrap_commands_for_nn_delayed_q(
         append_command=True,
         append_phase=True,
         controller_kwargs=controller_kwargs,
+        reward=reward,
     )
 
 

@@ -34,6 +34,7 @@ from tree_agents.common import (
     check_fraction,
     check_int,
     check_positive,
+    check_q_init,
     check_q_learning_arguments,
     epsilon_greedy_actions,
     exploration_schedule,
@@ -85,6 +86,8 @@ class NNDelayedQ(BaseAlgorithm):
     :param learning_rate: the Q-learner's alpha, a float or a schedule of the remaining progress
     :param gamma: discount factor per agent step
     :param delay: steps between an action and the reward credited to it (the paper's delay), >= 1
+    :param q_init: phase 2's starting Q-values: one number, or one per action of a head (e.g. higher for the
+        teacher's own command, so that greedy keeps the nets unchanged until another command has earned more)
     :param exploration_fraction: fraction of phase 2 over which epsilon decays
     :param exploration_initial_eps: epsilon at the start of phase 2
     :param exploration_final_eps: epsilon after the decay
@@ -142,6 +145,7 @@ class NNDelayedQ(BaseAlgorithm):
         learning_rate: float | Schedule = 0.1,
         gamma: float = 0.95,
         delay: int = 10,
+        q_init: float | Sequence[float] = 0.0,
         exploration_fraction: float = 0.5,
         exploration_initial_eps: float = 0.2,
         exploration_final_eps: float = 0.02,
@@ -185,6 +189,7 @@ class NNDelayedQ(BaseAlgorithm):
             learning_rate, gamma, exploration_fraction, exploration_initial_eps, exploration_final_eps
         )
         self.delay = check_int("delay", delay, 1)
+        self.q_init = check_q_init(q_init)
         self.imitation_fraction = check_fraction("imitation_fraction", imitation_fraction)
         self.imitation_threshold = check_positive("imitation_threshold", imitation_threshold)
         self.imitation_learning_rate = check_positive("imitation_learning_rate", imitation_learning_rate)
@@ -318,7 +323,9 @@ class NNDelayedQ(BaseAlgorithm):
             )
         # SB3's load restores the saved attributes before calling this: keep a loaded table.
         if self.q_table is None:
-            self.q_table = np.zeros((self.encoder.n_states, n_heads, n_actions))
+            q_init = getattr(self, "q_init", 0.0)
+            row = np.asarray(q_init if isinstance(q_init, float) else check_q_init(q_init, n_actions))
+            self.q_table = np.zeros((self.encoder.n_states, n_heads, n_actions)) + row
         expected = (self.encoder.n_states, n_heads, n_actions)
         if self.q_table.shape != expected:
             raise ValueError(f"q_table has shape {self.q_table.shape}, the settings need {expected}")

@@ -6,6 +6,8 @@ nothing of SB3, so it pickles as plain arrays inside the model zip and can be te
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from tree_agents.common import greedy_actions
@@ -25,7 +27,7 @@ class TreeQTable:
     :param inherit_q: on a split, the children start from the parent's Q-values re-estimated from
         the examples on their side, and keep those examples (True); or start from ``q_init`` with
         no examples, the old partition's knowledge thrown away (False, the paper's)
-    :param q_init: the Q-value of a fresh leaf
+    :param q_init: the Q-value of a fresh leaf: one number, or one per action
     :param split_prior: with ``inherit_q``, a child's value for an action is the mean target of
         its n examples on that side shrunk toward the parent's value as toward a prior worth this
         many examples, ``(n * mean + split_prior * parent) / (n + split_prior)``; and a side with
@@ -43,7 +45,7 @@ class TreeQTable:
         rule: GrowthRule,
         buffer_size: int,
         inherit_q: bool = True,
-        q_init: float = 0.0,
+        q_init: float | Sequence[float] = 0.0,
         split_prior: float = 0.0,
         refresh_targets: bool = False,
     ) -> None:
@@ -60,7 +62,8 @@ class TreeQTable:
         self.n_features = int(n_features)
         self.rule = rule
         self.inherit_q = bool(inherit_q)
-        self.q_init = float(q_init)
+        # A row broadcast over the actions (np.full and row assignment take it as they take a number).
+        self.q_init = np.broadcast_to(np.asarray(q_init, dtype=np.float64), (int(n_actions),)).copy()
         self.split_prior = float(split_prior)
         self.refresh_targets = bool(refresh_targets)
         self.tree = PartitionTree(n_features)
@@ -232,6 +235,8 @@ class TreeQTable:
         state.setdefault("refresh_targets", False)
         state.setdefault("returns", None)
         state.setdefault("n_features", state["tree"].n_features)
+        q_init = np.asarray(state.get("q_init", 0.0), dtype=np.float64)
+        state["q_init"] = np.broadcast_to(q_init, (state["n_actions"],)).copy()  # old tables: one number
         self.__dict__.update(state)
 
     def _reserve(self, n_leaves: int) -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import pathlib
+from collections.abc import Sequence
 from typing import Any, ClassVar, TypeVar
 
 import numpy as np
@@ -17,6 +18,7 @@ from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedul
 from tree_agents.common import (
     check_fraction,
     check_int,
+    check_q_init,
     check_q_learning_arguments,
     dump_time_logs,
     epsilon_greedy_actions,
@@ -70,7 +72,8 @@ class PartitionTreeQ(BaseAlgorithm):
     :param split_interval: new examples a pair must gather between two split attempts
     :param inherit_q: children start from the parent's values re-estimated on their side's
         examples, and keep those examples (True); or start from ``q_init`` empty (False, the paper's)
-    :param q_init: the Q-value of every fresh state
+    :param q_init: the Q-value of every fresh state: one number, or one per action (e.g. higher for a
+        controller's own command, so that greedy keeps it in a state until another action has earned more)
     :param split_prior: a child's value for an action is its side's mean target shrunk toward the
         parent's value as toward a prior worth this many examples (0: the plain mean); a side with
         fewer than ``min_samples_leaf`` examples of an action keeps the parent's value
@@ -116,7 +119,7 @@ class PartitionTreeQ(BaseAlgorithm):
         buffer_size: int | None = None,
         split_interval: int = 1,
         inherit_q: bool = True,
-        q_init: float = 0.0,
+        q_init: float | Sequence[float] = 0.0,
         split_prior: float = 5.0,
         refresh_targets: bool = False,
         trace_lambda: float = 0.0,
@@ -169,7 +172,7 @@ class PartitionTreeQ(BaseAlgorithm):
                 f"buffer_size must be >= min_samples_split ({min_samples_split}), got {buffer_size}"
             )
         self.inherit_q = bool(inherit_q)
-        self.q_init = float(q_init)
+        self.q_init = check_q_init(q_init)
         if not np.isfinite(split_prior) or split_prior < 0:
             raise ValueError(f"split_prior must be a finite number >= 0, got {split_prior}")
         self.split_prior = float(split_prior)
@@ -226,6 +229,8 @@ class PartitionTreeQ(BaseAlgorithm):
         self.set_random_seed(self.seed)
         n_features = int(np.prod(self.observation_space.shape))
         n_actions = int(self.action_space.n)  # type: ignore[attr-defined]
+        if not isinstance(self.q_init, float):
+            self.q_init = check_q_init(self.q_init, n_actions)
         # On load, the saved attributes are restored before this runs: keep the saved table.
         if self.table is None:
             self.table = TreeQTable(
