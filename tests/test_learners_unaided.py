@@ -36,11 +36,13 @@ def test_v1_entries_stand_on_balanced_gait_with_no_aid(path):
     entries = yaml.safe_load((ROOT / path).read_text())
     for env_id in V1_IDS:
         env_kwargs = dict(entries[env_id]["env_kwargs"])
-        env_kwargs.pop("healthy_reward")  # the learners' reward for staying up, beside the controller's env
+        env_kwargs.pop("healthy_reward", None)  # an older reward for staying up (WalkingReward replaces it)
         assert env_kwargs == BalancedGait.env_kwargs(), (path, env_id)
         ((wrapper, kwargs),) = entries[env_id]["env_wrapper"][0].items()
         assert wrapper.endswith(("wrap_gait_commands", "wrap_commands_for_nn_delayed_q"))
         assert kwargs["controller"] == "balanced"
+        # The floor (issue 18): command 0 is BalancedGait's own default on either ground, and a fall costs.
+        assert kwargs["commands"] == "sustainable" and kwargs["reward"]["fall_penalty"] > 0
 
 
 @pytest.mark.filterwarnings("ignore:.*infinity:UserWarning", "ignore:.*different from the unwrapped:UserWarning")

@@ -29,27 +29,34 @@ HumanoidWalk-v0: &humanoid
 HumanoidWalkSlippery-v0:
   <<: *humanoid
 
-# v1 (body humanoid17_v1), no aid: DQN on the tree's actions, BalancedGait's target speed every 10 control
-# steps (baselines.gait_commands.wrap_gait_commands; docs/learners_unaided.md).
+# v1 (body humanoid17_v1), no aid: DQN on the tree's actions and reward, BalancedGait's command every 10 control
+# steps (baselines.gait_commands.wrap_gait_commands, commands "sustainable": command 0 is BalancedGait's default;
+# WalkingReward with 100 for a fall; docs/learners_unaided.md). DQN has no per-action initial value: its floor is
+# the action set and the fall penalty.
 HumanoidWalk-v1: &humanoid_v1
   <<: *humanoid
   n_timesteps: !!float 3e3
   env_wrapper:
     - baselines.gait_commands.wrap_gait_commands:
         controller: balanced
+        commands: sustainable
         decision_interval: 10
+        reward: {target_speed: 1.5, fall_penalty: 100.0}
   env_kwargs: &balanced_env
     # BalancedGait.env_kwargs() (tests/test_learners_unaided.py keeps them equal): pd servos, no aid
     balance_assist: false
     control: pd
     pd_kp: {hip_y: 680.0, hip_x: 528.9, hip_z: 226.7, knee: 871.2, ankle_y: 218.4, ankle_x: 145.6, abdomen: 600.0, shoulder: 100.0, elbow: 60.0}
     pd_kd: {hip_y: 45.33, hip_x: 37.78, hip_z: 15.11, knee: 54.45, ankle_y: 14.56, ankle_x: 10.92, abdomen: 40.0, shoulder: 10.0, elbow: 6.0}
-    # Staying up pays 1 per control step, about what 1 m/s of forward reward pays: without it a fall
-    # costs the learner only the few decisions its discount sees.
-    healthy_reward: 1.0
   learning_starts: 300
   buffer_size: 20000
   target_update_interval: 250
 
 HumanoidWalkSlippery-v1:
   <<: *humanoid_v1
+  env_wrapper:
+    - baselines.gait_commands.wrap_gait_commands:
+        controller: balanced
+        commands: sustainable
+        decision_interval: 10
+        reward: {target_speed: 0.8, fall_penalty: 100.0}

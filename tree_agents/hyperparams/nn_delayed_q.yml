@@ -43,24 +43,25 @@ HumanoidWalkSlippery-v0:
 
 # v1 (body humanoid17_v1), no aid: the teacher is BalancedGait (make_env.wrap_commands_for_nn_delayed_q).
 # Phase 1: nets (32-16 sigmoid, the balance inputs and the command) learn its pd targets and torque offsets
-# of the six sagittal joints, its state machine still the clock; phase 2: delayed Q picks its target speed
-# every 10 control steps (1.0 = its default, 0.7, 1.3, 1.6 m/s). n_timesteps counts decisions.
+# of the six sagittal joints, its state machine still the clock; phase 2: delayed Q picks its command every 10
+# control steps from the "sustainable" set (command 0 = BalancedGait's default, i.e. the nets unchanged), under
+# WalkingReward with 100 for a fall, and q_init 30 below for the other commands: phase 2 keeps the nets where no
+# command has earned more (docs/learners_unaided.md). n_timesteps counts decisions.
 HumanoidWalk-v1: &humanoid_v1
   <<: *humanoid
   n_timesteps: !!float 3e3
   env_wrapper:
     - tree_agents.nn_delayed_q.make_env.wrap_commands_for_nn_delayed_q:
         controller: balanced
+        commands: sustainable
         decision_interval: 10
+        reward: {target_speed: 1.5, fall_penalty: 100.0}
   env_kwargs: &balanced_env
     # BalancedGait.env_kwargs() (tests/test_learners_unaided.py keeps them equal): pd servos, no aid
     balance_assist: false
     control: pd
     pd_kp: {hip_y: 680.0, hip_x: 528.9, hip_z: 226.7, knee: 871.2, ankle_y: 218.4, ankle_x: 145.6, abdomen: 600.0, shoulder: 100.0, elbow: 60.0}
     pd_kd: {hip_y: 45.33, hip_x: 37.78, hip_z: 15.11, knee: 54.45, ankle_y: 14.56, ankle_x: 10.92, abdomen: 40.0, shoulder: 10.0, elbow: 6.0}
-    # Staying up pays 1 per control step, about what 1 m/s of forward reward pays: without it a fall
-    # costs the learner only the few decisions its discount sees.
-    healthy_reward: 1.0
   hidden_sizes: [32, 16]
   net_inputs: 'balance'
   imitation_fraction: 0.6
@@ -68,6 +69,13 @@ HumanoidWalk-v1: &humanoid_v1
   imitation_gradient_steps: 300
   delay: 3
   gamma: 0.9
+  q_init: [0.0, -30.0, -30.0, -30.0]
 
 HumanoidWalkSlippery-v1:
   <<: *humanoid_v1
+  env_wrapper:
+    - tree_agents.nn_delayed_q.make_env.wrap_commands_for_nn_delayed_q:
+        controller: balanced
+        commands: sustainable
+        decision_interval: 10
+        reward: {target_speed: 0.8, fall_penalty: 100.0}

@@ -40,26 +40,39 @@ HumanoidWalk-v0: &humanoid
 HumanoidWalkSlippery-v0:
   <<: *humanoid
 
-# v1 (body humanoid17_v1), no aid: the tree chooses BalancedGait's target speed every 10 control steps
-# (ControllerCommandActions through baselines.gait_commands.wrap_gait_commands: 1.0 = its default, 0.7,
-# 1.3, 1.6 m/s) while BalancedGait's feedback keeps the body up (docs/learners_unaided.md).
+# v1 (body humanoid17_v1), no aid: the tree chooses BalancedGait's command every 10 control steps
+# (ControllerCommandActions through baselines.gait_commands.wrap_gait_commands) while BalancedGait's feedback keeps
+# the body up (docs/learners_unaided.md). The floor is BalancedGait itself (issue 18):
+# - commands "sustainable": command 0 is BalancedGait's own default on either ground; the others are x1.2 its
+#   speed, x1.2 with the foot reaching 0.03 rad further forward, and that reach alone (measured on resets 0-2);
+# - reward: WalkingReward per control step (speed tracking toward 1.5 m/s, 0.8 on Slippery, so faster pays more
+#   up to there) and 100 for a fall, about 15 decisions' worth of walking: with gamma 0.9 a fall must cost more
+#   than the few decisions the discount sees;
+# - q_init: command 0 starts 30 above the others in every new leaf, so greedy keeps BalancedGait where a
+#   command has not earned more (about 10 updates at alpha 0.1).
 HumanoidWalk-v1: &humanoid_v1
   <<: *humanoid
   n_timesteps: !!float 3e3
   env_wrapper:
     - baselines.gait_commands.wrap_gait_commands:
         controller: balanced
+        commands: sustainable
         decision_interval: 10
+        reward: {target_speed: 1.5, fall_penalty: 100.0}
   env_kwargs: &balanced_env
     # BalancedGait.env_kwargs() (tests/test_learners_unaided.py keeps them equal): pd servos, no aid
     balance_assist: false
     control: pd
     pd_kp: {hip_y: 680.0, hip_x: 528.9, hip_z: 226.7, knee: 871.2, ankle_y: 218.4, ankle_x: 145.6, abdomen: 600.0, shoulder: 100.0, elbow: 60.0}
     pd_kd: {hip_y: 45.33, hip_x: 37.78, hip_z: 15.11, knee: 54.45, ankle_y: 14.56, ankle_x: 10.92, abdomen: 40.0, shoulder: 10.0, elbow: 6.0}
-    # Staying up pays 1 per control step, about what 1 m/s of forward reward pays: without it a fall
-    # costs the learner only the few decisions its discount sees.
-    healthy_reward: 1.0
   max_leaves: 50
+  q_init: [0.0, -30.0, -30.0, -30.0]
 
 HumanoidWalkSlippery-v1:
   <<: *humanoid_v1
+  env_wrapper:
+    - baselines.gait_commands.wrap_gait_commands:
+        controller: balanced
+        commands: sustainable
+        decision_interval: 10
+        reward: {target_speed: 0.8, fall_penalty: 100.0}
