@@ -85,7 +85,7 @@ def record_pd_commands(steps: int) -> tuple[list[list[float]], list[float], list
     so the bare loop can send the same commands and meet the same physics."""
     env = gym.make("HumanoidWalk-v1", control="pd").unwrapped
     sent: list[list[float]] = []
-    servos = env._servos
+    servos = env._actuator.servos
     send = servos._motors
 
     def record(**kwargs):

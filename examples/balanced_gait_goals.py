@@ -17,8 +17,29 @@ import numpy as np
 
 import humanoid_walk_env  # noqa: F401  (registers the ids)
 from baselines import BalancedGait
+from humanoid_walk_env.substeps import SubstepHook
 
 EPISODE_SECONDS = 1000 / 60.0
+
+
+class _Push(SubstepHook):
+    """A force at the whole body's centre of mass, world frame, before every physics step of the push.
+
+    :param direction: (dx, dy)
+    :param newtons: its size
+    :param start: seconds after the reset
+    :param duration: seconds
+    """
+
+    def __init__(self, direction: tuple[float, float], newtons: float, start: float, duration: float) -> None:
+        self.force = (newtons * direction[0], newtons * direction[1], 0.0)
+        self.start, self.duration = start, duration
+
+    def before_substep(self, env, k: int) -> None:
+        if round(self.start / env.physics_dt) <= k < round((self.start + self.duration) / env.physics_dt):
+            client = env.body.client
+            com = tuple(env.body.centre_of_mass())
+            client.applyExternalForce(env.body.body_id, -1, self.force, com, client.WORLD_FRAME)
 
 
 def episode(env_id: str, seed: int, target_speed: float | None = None, push=None) -> dict:
@@ -30,21 +51,9 @@ def episode(env_id: str, seed: int, target_speed: float | None = None, push=None
     :param push: ((dx, dy), newtons, start in s, duration in s) applied at the whole body's centre of mass in
         the world frame at every physics step of the push (a force at the world origin would add a stray torque)
     """
-    env = gym.make(env_id, **BalancedGait.env_kwargs()).unwrapped
+    hooks = [] if push is None else [_Push(*push)]
+    env = gym.make(env_id, substep_hooks=hooks, **BalancedGait.env_kwargs()).unwrapped
     gait = BalancedGait(env, target_speed=target_speed)
-    if push is not None:
-        (dx, dy), newtons, start, duration = push
-        first, last = round(start * env._sim.physics_hz), round((start + duration) * env._sim.physics_hz)
-        servos, client, body, count = env._before_substep, env._sim.client, env.body.body_id, [0]
-
-        def pushed() -> None:
-            servos()
-            if first <= count[0] < last:
-                com = tuple(env.body.centre_of_mass())
-                client.applyExternalForce(body, -1, (newtons * dx, newtons * dy, 0.0), com, client.WORLD_FRAME)
-            count[0] += 1
-
-        env._before_substep = pushed  # the env calls it before every physics step
     obs, info = env.reset(seed=seed)
     gait.reset()
     state, start_flag, work, x_at_4s = None, np.array([True]), 0.0, None

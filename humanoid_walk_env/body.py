@@ -43,9 +43,29 @@ _TORQUE_LIMITS: tuple[tuple[str, float], ...] = (
 # below the origin (PyBullet put it on the uwaist capsule); humanoid17_v1 has an explicit
 # <inertial> and takes the head's true height above it.
 _HEAD_OFFSET = 0.19
-#: The bodies of v0 and before, whose quirks are frozen with their numbers (the head offset; the
-#: motor cap of unaided stepping, walk_env's Version History). Newer bodies get neither.
+#: The bodies of v0 and before, whose quirks are frozen with their numbers (``V0_QUIRKS``). Newer bodies have none.
 V0_MODELS = frozenset({"humanoid17", "humanoid21", "humanoid17_noankle"})
+
+
+@dataclass(frozen=True)
+class BodyQuirks:
+    """What a body's version froze with its numbers (walk_env's Version History); a newer body has none.
+
+    :param head_from_inertial_frame: the head features take the head ``_HEAD_OFFSET`` above the torso's
+        inertial frame (v0: PyBullet put that frame 0.12 m below the torso's origin), not above the origin
+    :param unaided_motor_cap_per_control_step: without the aid the position motors' effective force cap is
+        ``frame_skip`` times the torque limit, as v0's one-call stepping (``numSubSteps``) gave it
+    :param aided_torque_sent_twice: with the aid in torque control, the command is also sent at the control
+        step, so a control step's first physics step gets it twice (Bullet adds the two up)
+    """
+
+    head_from_inertial_frame: bool = False
+    unaided_motor_cap_per_control_step: bool = False
+    aided_torque_sent_twice: bool = False
+
+
+V0_QUIRKS = BodyQuirks(True, True, True)
+NO_QUIRKS = BodyQuirks()
 # Position-motor gains that gave smooth, bounded tracking in the prototype.
 POSITION_GAIN = 0.3
 VELOCITY_GAIN = 1.0
@@ -123,8 +143,10 @@ class Humanoid:
         self.base_inertial_position = _root_inertial(MODELS[model])
         if self.base_inertial_position is None:
             self.base_inertial_position = np.asarray(client.getDynamicsInfo(self.body_id, -1)[3], dtype=np.float64)
+        #: What this body's version froze with its numbers.
+        self.quirks = V0_QUIRKS if model in V0_MODELS else NO_QUIRKS
         self.head_offset = _HEAD_OFFSET
-        if model not in V0_MODELS:
+        if not self.quirks.head_from_inertial_frame:
             self.head_offset = _HEAD_OFFSET - client.getDynamicsInfo(self.body_id, -1)[3][2]
         for foot in (self.left_foot, self.right_foot):
             client.changeDynamics(self.body_id, foot, lateralFriction=float(foot_friction))
@@ -201,21 +223,17 @@ class Humanoid:
         )
 
     def set_motor_force_scale(self, scale: float) -> None:
-        """Cap the position motors' force at ``scale`` times the torque limits (v0's unaided stepping, see
-        the env's Version History)."""
+        """Set the position motors' force at ``scale`` times the torque limits: Bullet caps a motor's impulse
+        per physics step at that force times the ``stepSimulation`` call's whole time step, so the scale
+        sets the effective cap for a stepping path (``actuators.position.motor_force_scale``)."""
         self._forces = (self.torque_limits * float(scale)).tolist()
 
     def set_torques(self, torques: list[float]) -> None:
         """Apply joint torques (N*m, a list in joint order) for the next ``stepSimulation`` call only."""
         self._motor_array(pybullet.TORQUE_CONTROL, forces=torques)
 
-    def read(self) -> BodyState:
-        """Read the whole state with as few client calls as the API allows (this is the hot path)."""
-        pos, orn = self._get_base()
-        lin, ang = self._get_velocity()
-        q, dq, _, tau = zip(*self._get_joints())  # (angle, velocity, reaction forces, motor torque)
-        q, dq, tau = np.array(q), np.array(dq), np.array(tau)
-
+    def feet_pressing(self) -> tuple[bool, bool]:
+        """Whether the (left, right) foot presses on the ground after the last physics step."""
         left = right = False
         for point in self._get_contacts():
             # Bullet also reports near-contacts with zero force: a foot touches only when pushed.
@@ -224,6 +242,19 @@ class Humanoid:
                     left = True
                 elif point[3] == self.right_foot:
                     right = True
+        return left, right
+
+    def read(self, feet_pressing: tuple[bool, bool] | None = None) -> BodyState:
+        """Read the whole state with as few client calls as the API allows (this is the hot path).
+
+        :param feet_pressing: the feet's contacts after the last physics step when the caller has
+            already read them (the foot-contact counter has); None: read them here
+        """
+        pos, orn = self._get_base()
+        lin, ang = self._get_velocity()
+        q, dq, _, tau = zip(*self._get_joints())  # (angle, velocity, reaction forces, motor torque)
+        q, dq, tau = np.array(q), np.array(dq), np.array(tau)
+        left, right = self.feet_pressing() if feet_pressing is None else feet_pressing
 
         feet = self._get_feet()
         fx = 0.5 * (feet[0][0][0] + feet[1][0][0])

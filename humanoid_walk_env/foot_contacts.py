@@ -3,8 +3,10 @@
 Read once per control step, the contacts alias badly: the position motors take a new target every
 control step, and the stance foot's contact drops out for one physics step in four, always the last one,
 which is the one a control-rate reading sees (the hand-coded gait then shows 57% flight instead of 35%).
-So the env calls :meth:`FootContactCounter.sample` after every physics step. The work per physics step
-is one ``getContactPoints`` call and a few integer updates; a foot's position is read only at a heel strike.
+So the env calls :meth:`FootContactCounter.sample` after every physics step (a substep hook,
+``substeps.ContactHook``). The work per physics step is one ``getContactPoints`` call for both feet and a
+few integer updates; the env's state takes the last physics step's contacts from ``pressing`` instead of
+asking again; a foot's position is read only at a heel strike.
 
 Events are debounced: a contact gap shorter than ``min_swing_seconds`` (contact chatter, a scuff) does
 not end a stance. A *heel strike* is the first contact after at least that long off the ground; a
@@ -123,7 +125,7 @@ class FootContactCounter:
         self._left_steps = self._right_steps = self._double_steps = self._flight_steps = 0
         self._events: list[FootEvent] = []
         self._recent: tuple[FootEvent, ...] = ()
-        left, right = self._pressing()
+        left, right = self.pressing = self._pressing()
         # A foot that stands on the ground at the reset is in stance, with no heel strike seen.
         self._stance = [left, right]
         self._last_contact = [0 if left else -1, 0 if right else -1]
@@ -143,7 +145,8 @@ class FootContactCounter:
         """Count the contacts after a physics step (or after ``sample_steps`` of them, read once)."""
         steps = self.sample_steps
         self.step += steps
-        left, right = self._pressing()
+        #: (left, right) pressing after the last physics step: the env's state reads it instead of asking again.
+        left, right = self.pressing = self._pressing()
         if left:
             self._left_steps += steps
             if right:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import functools
-from collections.abc import Callable
 
 import pybullet
 import pybullet_data
@@ -19,14 +18,14 @@ class Simulation:
     one ``stepSimulation`` call with ``numSubSteps = frame_skip`` takes them: Bullet runs exactly
     the same 1/physics_hz steps a manual loop would, and a TORQUE_CONTROL command (cleared after
     every ``stepSimulation``) holds for the whole control step: one Python round trip per control
-    step instead of ``frame_skip``. With ``manual_substeps`` each call is one physics step and
-    ``step`` runs a hook before each, for feedback that must be recomputed at the physics rate:
-    the balance aid held over a whole 60 Hz control step flung a crouching body into the air,
+    step instead of ``frame_skip``. With ``manual_substeps`` each call is one physics step, so that
+    hooks can run around each (``substeps.py``), for feedback that must be recomputed at the physics
+    rate: the balance aid held over a whole 60 Hz control step flung a crouching body into the air,
     recomputed at 240 Hz it held it.
 
     :param physics_hz: physics steps per simulated second.
     :param frame_skip: physics steps per control step.
-    :param manual_substeps: one physics step per ``stepSimulation`` call, with a hook before each.
+    :param manual_substeps: one physics step per ``stepSimulation`` call.
     :param gui: open PyBullet's GUI (needs a display) instead of the headless DIRECT mode.
     """
 
@@ -48,8 +47,10 @@ class Simulation:
         )
         if gui:
             self.client.configureDebugVisualizer(pybullet.COV_ENABLE_GUI, 0)
-        # Bound once: BulletClient builds a new partial on every attribute access (hot path).
-        self._step = functools.partial(pybullet.stepSimulation, physicsClientId=self.client._client)
+        #: One ``stepSimulation`` call: a whole control step, or with ``manual_substeps`` one physics step
+        #: (``substeps.SubstepLoop`` takes the control step). Bound once: BulletClient builds a new partial on
+        #: every attribute access (hot path).
+        self.step_call = functools.partial(pybullet.stepSimulation, physicsClientId=self.client._client)
         self.ground_id = -1
 
     @property
@@ -62,25 +63,6 @@ class Simulation:
         self.ground_id = self.client.loadURDF("plane.urdf", useFixedBase=True)
         self.client.changeDynamics(self.ground_id, -1, lateralFriction=float(friction))
         return self.ground_id
-
-    def step(
-        self, before_substep: Callable[[], None] | None = None, after_substep: Callable[[], None] | None = None
-    ) -> None:
-        """Advance one control step (``frame_skip`` physics steps).
-
-        :param before_substep: with ``manual_substeps``, called before every physics step.
-        :param after_substep: with ``manual_substeps``, called after every physics step (foot contacts).
-        """
-        if self.manual_substeps:
-            step = self._step
-            for _ in range(self.frame_skip):
-                if before_substep is not None:
-                    before_substep()
-                step()
-                if after_substep is not None:
-                    after_substep()
-        else:
-            self._step()
 
     def save_state(self) -> int:
         return self.client.saveState()

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import math
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -11,11 +10,15 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from humanoid_walk_env.actuators import ACTUATORS, CONTROL_MODES, make_actuator  # noqa: F401  (CONTROL_MODES: here too)
+from humanoid_walk_env.arguments import RENDER_MODES, check_arguments, check_hooks, is_real
 from humanoid_walk_env.balance_assist import BalanceAssist
-from humanoid_walk_env.body import MODELS, V0_MODELS, BodyState, Humanoid, euler_from_quaternion
+from humanoid_walk_env.body import BodyState, Humanoid, euler_from_quaternion
 from humanoid_walk_env.foot_contacts import FootContactCounter
-from humanoid_walk_env.pd_servos import DEFAULT_KP, PDServos, joint_gains
+from humanoid_walk_env.pd_servos import DEFAULT_KP, joint_gains
+from humanoid_walk_env.replay import MAX_REPLAY_STEPS, EpisodeRecord, pickled_state
 from humanoid_walk_env.sim import Simulation
+from humanoid_walk_env.substeps import AssistHook, ContactHook, SubstepLoop
 
 GRAVITY = 9.81  # m/s^2, as Simulation sets it
 
@@ -24,7 +27,6 @@ GRAVITY = 9.81  # m/s^2, as Simulation sets it
 HIGH_FRICTION = 1.0
 LOW_FRICTION = 0.1
 
-CONTROL_MODES = ("position", "torque", "pd")
 _TORSO_NAMES = (
     "torso_z",
     "torso_roll",
@@ -40,8 +42,6 @@ _TORSO_NAMES = (
 _TAIL_NAMES = ("left_foot_contact", "right_foot_contact", "head_forward", "head_lateral")
 # Joint velocities are scaled into roughly [-1, 1] for learners; the scale is part of the contract.
 JOINT_VELOCITY_SCALE = 0.1
-#: Actions an episode records for pickling (the copy replays them); past it the episode cannot be copied.
-MAX_REPLAY_STEPS = 100_000
 # A torso faster than this (m/s) means the solver blew up: no humanoid runs or falls this fast.
 _MAX_SPEED = 50.0
 
@@ -166,6 +166,7 @@ class HumanoidWalkEnv(gym.Env):
     | reset_noise_scale | 0.01 | scale of the noise on the initial joint state |
     | render_mode | None | "rgb_array" (headless, TinyRenderer) or "human" (PyBullet's GUI) |
     | width, height | 320, 240 | size of rgb_array frames |
+    | substep_hooks | () | extra hooks around every physics step, after the aid and the contacts (``substeps.py``) |
 
     ``env.set_assist(kp, kd)`` changes the aid between episodes (a curriculum lowers it this way;
     ``docs/balance_aid.md``).
@@ -183,6 +184,9 @@ class HumanoidWalkEnv(gym.Env):
       offsets) is new in this version and works on every body. With the aid in ``control="torque"``, a
       v1 body's commanded torque acts once per physics step (v0 sends it twice on a control step's first
       physics step, where Bullet adds the two up: frozen). Measurements: ``docs/humanoid_walk_v1.md``.
+      A later fix that moves no default result: with ``physics_rate_contacts=False`` (one ``stepSimulation``
+      call per control step) v1's position motors had ``frame_skip`` times their cap; they are now capped
+      at the torque limits on both stepping paths, which give the same joint angles.
     - v0: initial version. Without the aid, v0 took a control step's physics steps in one ``stepSimulation``
       call (``numSubSteps``), where Bullet caps a position motor's impulse per physics step at its force
       times the whole control step: the motors' effective force cap is ``frame_skip`` times the torque
@@ -195,7 +199,7 @@ class HumanoidWalkEnv(gym.Env):
       ``copy.deepcopy`` give an env in the same world (the copy replays the episode in its own client).
     """
 
-    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 60}
+    metadata = {"render_modes": list(RENDER_MODES), "render_fps": 60}
 
     def __init__(
         self,
@@ -222,18 +226,22 @@ class HumanoidWalkEnv(gym.Env):
         render_mode: str | None = None,
         width: int = 320,
         height: int = 240,
+        substep_hooks: Sequence[Any] = (),
     ) -> None:
         # Every constructor argument, first thing (so arguments added later are kept too): a pickled
         # or deep-copied env is rebuilt from them, then its world is restored (``__setstate__``).
         self._init_kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
-        _check_arguments(
+        # 1. Arguments checked.
+        check_arguments(
             model, control, ground_friction, foot_friction, frame_skip, physics_hz, forward_reward_weight,
             ctrl_cost_weight, healthy_reward, healthy_z_range, reset_noise_scale, render_mode, width, height,
         )  # fmt: skip
+        extra_hooks = check_hooks(substep_hooks)
         self.model = model
         self.control = control
         self.ground_friction = float(ground_friction)
         self.balance_assist = bool(balance_assist)
+        self.physics_rate_contacts = bool(physics_rate_contacts)
         self._forward_reward_weight = float(forward_reward_weight)
         self._ctrl_cost_weight = float(ctrl_cost_weight)
         self._healthy_reward = float(healthy_reward)
@@ -242,14 +250,42 @@ class HumanoidWalkEnv(gym.Env):
         self._reset_noise_scale = float(reset_noise_scale)
         self.render_mode = render_mode
         self.width, self.height = int(width), int(height)
+        # 2. Parts built: the world, the body, the actuator, what runs at the physics rate.
+        self._build_world(int(frame_skip), float(physics_hz), foot_friction, extra_hooks)
+        self._build_actuator(pd_kp, pd_kd)
+        self._build_substeps((assist_kp, assist_kd, assist_kp_yaw, assist_kd_yaw), extra_hooks)
+        # 3. Spaces declared.
+        self._declare_spaces()
+        # 4. The start pose, kept as a physics snapshot that every reset restores.
+        self._take_start_snapshot()
 
-        # The aid is feedback at the physics rate and the foot contacts are counted at it: either
-        # steps the physics one step per stepSimulation call.
-        self.physics_rate_contacts = bool(physics_rate_contacts)
-        manual = self.balance_assist or self.physics_rate_contacts or control == "pd"
-        self._sim = Simulation(physics_hz, int(frame_skip), manual_substeps=manual, gui=render_mode == "human")
-        ground = self._sim.add_ground(self.ground_friction)
-        self.body = Humanoid(self._sim.client, model, ground, foot_friction=foot_friction)
+    def _build_world(self, frame_skip: int, physics_hz: float, foot_friction: float, extra_hooks: list) -> None:
+        # Whatever runs at the physics rate (the aid, the contact counter, the pd servos, a hook) needs one
+        # physics step per stepSimulation call; otherwise v0's stepping: one call per control step.
+        self._one_call = not (
+            self.balance_assist or self.physics_rate_contacts or ACTUATORS[self.control].needs_substeps or extra_hooks
+        )
+        gui = self.render_mode == "human"
+        self._sim = Simulation(physics_hz, frame_skip, manual_substeps=not self._one_call, gui=gui)
+        self.body = Humanoid(self._sim.client, self.model, self._sim.add_ground(self.ground_friction), foot_friction)
+        self.dt = self._sim.dt
+        #: Seconds per physics step.
+        self.physics_dt = 1.0 / physics_hz
+        self.metadata = {**self.metadata, "render_fps": round(1.0 / self.dt)}
+        self.joint_names: tuple[str, ...] = self.body.joint_names
+        #: The body's geometry for controllers (a VecEnv's ``get_attr`` reads them): each hinge's position in
+        #: the torso's frame with every joint at 0 (m), and the torso's inertial frame (the observed base) there.
+        self.joint_origins: dict[str, np.ndarray] = self.body.joint_origins
+        self.base_inertial_position: np.ndarray = self.body.base_inertial_position
+        self.joint_lower = self.body.joint_lower.copy()
+        self.joint_upper = self.body.joint_upper.copy()
+        self._joint_mid = 0.5 * (self.joint_upper + self.joint_lower)
+        self._joint_half = 0.5 * (self.joint_upper - self.joint_lower)
+        self.total_mass = self.body.total_mass
+        #: Torque limit per joint in action order (N*m): torque actions and pd offsets are fractions of it.
+        self.torque_limits = self.body.torque_limits.copy()
+
+    def _build_actuator(self, pd_kp, pd_kd) -> None:
         # Gains by joint name need the body's joints: checked here, closing the client if they are bad.
         try:
             kp = joint_gains("pd_kp", DEFAULT_KP if pd_kp is None else pd_kp, self.body.joint_names)
@@ -259,91 +295,42 @@ class HumanoidWalkEnv(gym.Env):
             raise
         #: The pd servos' gains per joint (N*m/rad, N*m*s/rad); they act only with control="pd".
         self.pd_kp, self.pd_kd = kp, kd
-        self._servos: PDServos | None = None
-        if control == "pd":
-            self._servos = PDServos(
-                self._sim.client, self.body.body_id, self.body.joint_ids, kp, kd, self.body.torque_limits,
-                1.0 / float(physics_hz),
-            )  # fmt: skip
-        self._before_substep = None
-        feet = (self.body.left_foot, self.body.right_foot)
-        self._contacts = FootContactCounter(
-            self._sim.client, self.body.body_id, ground, feet, 1.0 / float(physics_hz), 1 if manual else int(frame_skip)
-        )
-        self._after_substep = self._contacts.sample if manual else None
-        self._torques_by_substep = False
-        if control == "pd":
-            self._before_substep = self._servos.apply  # the aid, if any, chains it below
-        elif manual and not self.balance_assist:
-            # v0 without the aid as it was with numSubSteps (Version History): the same motor cap, and
-            # a torque command (cleared after every stepSimulation call) resent every physics step.
-            if control == "torque":
-                # Bullet adds up torque commands until the next physics step: sent only here, once each.
-                self._before_substep = lambda: self.body.set_torques(self._torques)
-                self._torques_by_substep = True
-            elif model in V0_MODELS:  # v1's motors are capped at the torque limits, aided or not
-                self.body.set_motor_force_scale(int(frame_skip))
+        self._actuator = make_actuator(
+            self.control, self.body, self._joint_mid, self._joint_half, frame_skip=self._sim.frame_skip,
+            physics_dt=self.physics_dt, one_call=self._one_call, aided=self.balance_assist, pd_kp=kp, pd_kd=kd,
+        )  # fmt: skip
+
+    def _build_substeps(self, assist_gains: tuple[float, float, float, float], extra_hooks: list) -> None:
+        hooks: list = []
         self._assist: BalanceAssist | None = None
         self._assist_gains: tuple[float, float] | None = None  # set by set_assist
         if self.balance_assist:
-            self._assist = BalanceAssist(kp=assist_kp, kd=assist_kd, kp_yaw=assist_kp_yaw, kd_yaw=assist_kd_yaw)
-            apply_aid = self._assist.hook(self._sim.client, self.body.body_id)
-            if control == "torque":
-                # A TORQUE_CONTROL command lasts one stepSimulation call: resend it every physics step.
-                # v0 also sends it in step(), so its first physics step gets twice the torque (Bullet adds
-                # commands up): frozen there (Version History); v1's bodies send it here only, once each.
-                self._torques_by_substep = model not in V0_MODELS
+            self._assist = BalanceAssist(*assist_gains)
+            hooks.append(AssistHook(self._assist, self._sim.client, self.body.body_id))
+        # Read once per physics step for both feet; at the control rate (one call) once per control step.
+        feet = (self.body.left_foot, self.body.right_foot)
+        sample_steps = self._sim.frame_skip if self._one_call else 1
+        self._contacts = FootContactCounter(
+            self._sim.client, self.body.body_id, self._sim.ground_id, feet, self.physics_dt, sample_steps
+        )
+        hooks.append(ContactHook(self._contacts))
+        hooks.extend(extra_hooks)  # the caller's (pushes, schedules), after the env's own
+        self._substeps = SubstepLoop(self._sim, self._actuator, hooks)
 
-                def before_substep() -> None:
-                    self.body.set_torques(self._torques)  # a list, converted once per control step
-                    apply_aid()
-
-                self._before_substep = before_substep
-            elif control == "pd":
-                apply_servos = self._servos.apply
-
-                def before_substep() -> None:
-                    apply_servos()
-                    apply_aid()
-
-                self._before_substep = before_substep
-            else:
-                self._before_substep = apply_aid
-        self._torques: list[float] = []
-        # The motor command in force: position targets (rad) or commanded torques (N*m), by mode.
-        self._command = np.zeros(self.body.n_joints)
-        self._reset_rng: np.random.Generator | None = None
-        self._episode_actions: list[np.ndarray] = []
-
-        n = self.body.n_joints
-        self.joint_names: tuple[str, ...] = self.body.joint_names
-        #: The body's geometry for controllers (a VecEnv's ``get_attr`` reads them): each hinge's position in
-        #: the torso's frame with every joint at 0 (m), and the torso's inertial frame (the observed base) there.
-        self.joint_origins: dict[str, np.ndarray] = self.body.joint_origins
-        self.base_inertial_position: np.ndarray = self.body.base_inertial_position
-        self.action_names = self.joint_names
-        if control == "pd":  # the targets, then the torque offsets
-            self.action_names = self.joint_names + tuple(f"{j}_offset" for j in self.joint_names)
+    def _declare_spaces(self) -> None:
+        self.action_names: tuple[str, ...] = self._actuator.action_names(self.joint_names)
         self.observation_names: tuple[str, ...] = (
             _TORSO_NAMES
             + tuple(f"{j}_pos" for j in self.joint_names)
             + tuple(f"{j}_vel" for j in self.joint_names)
             + _TAIL_NAMES
         )
-        self.joint_lower = self.body.joint_lower.copy()
-        self.joint_upper = self.body.joint_upper.copy()
-        self._joint_mid = 0.5 * (self.joint_upper + self.joint_lower)
-        self._joint_half = 0.5 * (self.joint_upper - self.joint_lower)
-        self.total_mass = self.body.total_mass
-        #: Torque limit per joint in action order (N*m): torque actions and pd offsets are fractions of it.
-        self.torque_limits = self.body.torque_limits.copy()
-        self.dt = self._sim.dt
-        self.metadata = {**self.metadata, "render_fps": round(1.0 / self.dt)}
-
         self._action_shape = (len(self.action_names),)
         self.action_space = spaces.Box(-1.0, 1.0, self._action_shape, dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, (len(self.observation_names),), dtype=np.float32)
 
+    def _take_start_snapshot(self) -> None:
+        n = self.body.n_joints
         self._initial_q = np.clip(np.zeros(n), self.joint_lower, self.joint_upper)
         self.body.reset(self._initial_q, np.zeros(n))
         #: Height of the centre of mass in the start pose (m), from the loaded links' masses and frames.
@@ -351,6 +338,7 @@ class HumanoidWalkEnv(gym.Env):
         #: Gravity's toppling stiffness m*g*h (N*m per rad of tilt): the yardstick of the aid's reliance.
         self.toppling_stiffness = self.total_mass * GRAVITY * self.com_height
         self._snapshot = self._sim.save_state()
+        self._record = EpisodeRecord(MAX_REPLAY_STEPS)  # the episode so far, for pickling by replay
         self._state: BodyState = self.body.read()
         self._obs = self._observation(self._state)
         self._x_velocity = 0.0
@@ -383,10 +371,10 @@ class HumanoidWalkEnv(gym.Env):
             without ``balance_assist`` (its physics steps are not taken one by one)
         """
         if assist_kd is None:
-            assist_kd = assist_kp / 10.0 if _is_real(assist_kp) else assist_kp  # a bad kp is named below
+            assist_kd = assist_kp / 10.0 if is_real(assist_kp) else assist_kp  # a bad kp is named below
         if self._assist is None:
             for name, value in (("assist_kp", assist_kp), ("assist_kd", assist_kd)):
-                if not (_is_real(value) and value == 0.0):
+                if not (is_real(value) and value == 0.0):
                     raise ValueError(
                         f"{name}: this env was built with balance_assist=False, so only 0 is allowed, got {value!r}; "
                         "build it with balance_assist=True to change the aid"
@@ -428,9 +416,7 @@ class HumanoidWalkEnv(gym.Env):
     # ------------------------------------------------------------------ gymnasium API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
-        # The episode's record, for pickling: the random state its reset draws from, then its actions.
-        self._reset_rng = copy.deepcopy(self.np_random)
-        self._episode_actions = []
+        self._record.start(self.np_random)  # the random state this reset draws from, for pickling
         self._sim.restore_state(self._snapshot)
         n = self.body.n_joints
         s = self._reset_noise_scale
@@ -440,21 +426,12 @@ class HumanoidWalkEnv(gym.Env):
         # Contact points are cached from the last physics step, which may be the previous
         # episode's: recompute them for the new pose so the first observation depends on the seed only.
         self._sim.client.performCollisionDetection()
-        self._contacts.reset()
-        if self.control == "position":
-            self.body.set_position_targets(q)  # hold the start pose until the first action
-            self._command = q
-        elif self.control == "pd":
-            self._servos.command(q, np.zeros(n))  # the servos hold the start pose until the first action
-            self._command = q
-        else:
-            self._command = np.zeros(n)  # no torque until the first action
-        self._state = self.body.read()
+        self._substeps.reset(self)  # the hooks: the aid's sums, the contact counter
+        self._actuator.reset(q)  # hold the start pose (no torque in torque control) until the first action
+        self._state = self.body.read(self._contacts.pressing)
         self._obs = self._observation(self._state)
         self._x_velocity = 0.0
         self._ctrl_cost = 0.0
-        if self._assist is not None:
-            self._assist.clear()
         self._assist_torque = (0.0, 0.0, 0.0)
         self._assist_power = self._assist_positive_power = 0.0
         if self.render_mode == "human":
@@ -463,29 +440,13 @@ class HumanoidWalkEnv(gym.Env):
 
     def step(self, action):
         action = self._checked_action(action)
-        if len(self._episode_actions) < MAX_REPLAY_STEPS:
-            self._episode_actions.append(action)
-        else:
-            self._reset_rng = None  # too long to record: this episode can no longer be copied
+        self._record.add(action)
         x_before = self._state.position[0]
-        if self.control == "position":
-            self._command = self._joint_mid + action * self._joint_half
-            self.body.set_position_targets(self._command)
-        elif self.control == "pd":
-            n = self.body.n_joints
-            self._command = self._joint_mid + action[:n] * self._joint_half
-            self._servos.command(self._command, action[n:] * self.body.torque_limits)
-        else:
-            self._command = action * self.body.torque_limits
-            self._torques = self._command.tolist()
-            if not self._torques_by_substep:
-                self.body.set_torques(self._torques)
-        self._sim.step(self._before_substep, self._after_substep)
-        if self._after_substep is None:
-            self._contacts.sample()  # the control rate: the last physics step's contacts
+        self._actuator.command(action)
+        self._substeps.run(self)
         if self._assist is not None:
             self._assist_torque, self._assist_power, self._assist_positive_power = self._assist.pop_means()
-        state = self.body.read()
+        state = self.body.read(self._contacts.pressing)  # the counter read the last physics step's contacts
         obs = self._observation(state)
 
         if not _finite_state(state, obs):
@@ -524,48 +485,25 @@ class HumanoidWalkEnv(gym.Env):
     def close(self) -> None:
         self._sim.close()
 
-    # ------------------------------------------------------------------ pickling and deepcopy
+    # ------------------------------------------------------------------ pickling and deepcopy (replay.py)
     def __getstate__(self) -> dict[str, Any]:
-        """The constructor's arguments, the episode so far (the random state at its reset and every
-        action since) and the Python-side state. The PyBullet client itself cannot be pickled: a copy
-        that kept its id shared (or, in another process, missed) the original's physics server.
-        Restoring a saved Bullet world is not enough either: the solver's warm-start impulses are
-        not in it, and the copy drifted 1e-7 per step from the original."""
+        """The constructor's arguments, the episode so far and the Python-side state (``replay.py``)."""
         if self._sim.client is None:
             raise ValueError("cannot pickle a closed HumanoidWalkEnv; pickle it before close()")
-        if self._reset_rng is None and self._episode_actions:
-            raise ValueError(
-                f"cannot pickle a HumanoidWalkEnv more than MAX_REPLAY_STEPS={MAX_REPLAY_STEPS} steps into an "
-                "episode (its copy replays the episode); call reset() first"
-            )
-        python_state = {k: v for k, v in self.__dict__.items() if k not in _REBUILT_ON_UNPICKLE}
-        return {"init_kwargs": self._init_kwargs, "python_state": python_state}
+        self._record.check_copyable()
+        return pickled_state(self, self._init_kwargs, _REBUILT_ON_UNPICKLE)
 
     def __setstate__(self, state: dict[str, Any]) -> None:
-        """Rebuild the env from its arguments, then replay the episode (reset from the recorded random
-        state, the same actions): the env is deterministic, so the copy's world is bit for bit the
-        original's. Then restore the Python-side state (the random generator's current state too)."""
+        """Rebuild the env from its arguments and replay the episode; then restore the Python-side state
+        (the random generator's current state too)."""
         self.__init__(**state["init_kwargs"])
         python_state = state["python_state"]
         if python_state.get("_assist_gains") is not None:
             self.set_assist(*python_state["_assist_gains"])  # the aid is a hook of the new client: set it anew
-        reset_rng = python_state.get("_reset_rng")
-        if reset_rng is not None:
-            self._np_random = copy.deepcopy(reset_rng)
-            self.reset()
-            for action in python_state["_episode_actions"]:
-                self.step(action)
+        python_state["_record"].replay(self)
         self.__dict__.update(python_state)
 
     # ------------------------------------------------------------------ internals
-    def _applied_torques(self, s: BodyState) -> np.ndarray:
-        # PyBullet reports no applied motor torque under TORQUE_CONTROL (always 0): there the
-        # commanded torques, which both the unaided and the aided env apply for the whole control
-        # step, are the applied ones.
-        if self.control == "pd":
-            return s.joint_torques + self._servos.offsets  # the motors' of the last physics step, plus the offsets
-        return self._command if self.control == "torque" else s.joint_torques
-
     def _checked_action(self, action) -> np.ndarray:
         a = np.asarray(action, dtype=np.float64)
         if a.shape != self._action_shape:
@@ -601,7 +539,7 @@ class HumanoidWalkEnv(gym.Env):
             "healthy_reward": self.healthy_reward,
             "left_foot_contact": s.left_contact,
             "right_foot_contact": s.right_contact,
-            "mechanical_power": float(np.abs(self._applied_torques(s) * s.joint_velocities).sum()),
+            "mechanical_power": float(np.abs(self._actuator.applied_torques(s) * s.joint_velocities).sum()),
             "foot_contacts": self._contacts.totals(),
             "assist_torque": self._assist_torque,
             "assist_power": self._assist_power,
@@ -613,17 +551,7 @@ class HumanoidWalkEnv(gym.Env):
 
 #: What belongs to the env's own PyBullet client and is built anew when a pickled env is restored.
 _REBUILT_ON_UNPICKLE = frozenset(
-    {
-        "_sim",
-        "body",
-        "_before_substep",
-        "_after_substep",
-        "_contacts",
-        "_snapshot",
-        "_init_kwargs",
-        "_assist",
-        "_servos",
-    }
+    {"_sim", "body", "_actuator", "_contacts", "_substeps", "_snapshot", "_init_kwargs", "_assist"}
 )
 
 
@@ -634,49 +562,3 @@ def _finite_state(s: BodyState, obs: np.ndarray) -> bool:
         return False
     vx, vy, vz = s.linear_velocity
     return abs(vx) < _MAX_SPEED and abs(vy) < _MAX_SPEED and abs(vz) < _MAX_SPEED
-
-
-def _check_arguments(
-    model, control, ground_friction, foot_friction, frame_skip, physics_hz, forward_reward_weight,
-    ctrl_cost_weight, healthy_reward, healthy_z_range, reset_noise_scale, render_mode, width, height,
-) -> None:  # fmt: skip
-    """Raise ValueError naming the first bad constructor argument and what is allowed."""
-    if model not in MODELS:
-        raise ValueError(f"model must be one of {sorted(MODELS)}, got {model!r}")
-    if control not in CONTROL_MODES:
-        raise ValueError(f"control must be one of {list(CONTROL_MODES)}, got {control!r}")
-    for name, value in (("ground_friction", ground_friction), ("foot_friction", foot_friction)):
-        if not _is_real(value) or not math.isfinite(value) or value < 0:
-            raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
-    if isinstance(frame_skip, bool) or not isinstance(frame_skip, (int, np.integer)) or frame_skip < 1:
-        raise ValueError(f"frame_skip must be an integer >= 1, got {frame_skip!r}")
-    if not _is_real(physics_hz) or not math.isfinite(physics_hz) or physics_hz <= 0:
-        raise ValueError(f"physics_hz must be a finite number > 0, got {physics_hz!r}")
-    for name, value in (
-        ("forward_reward_weight", forward_reward_weight),
-        ("ctrl_cost_weight", ctrl_cost_weight),
-        ("healthy_reward", healthy_reward),
-    ):
-        if not _is_real(value) or not math.isfinite(value):
-            raise ValueError(f"{name} must be a finite number, got {value!r}")
-    if ctrl_cost_weight < 0:
-        raise ValueError(f"ctrl_cost_weight must be >= 0, got {ctrl_cost_weight!r}")
-    try:
-        low, high = (float(v) for v in healthy_z_range)
-    except (TypeError, ValueError):
-        raise ValueError(f"healthy_z_range must be a pair (low, high), got {healthy_z_range!r}") from None
-    if not (math.isfinite(low) and math.isfinite(high) and low < high):
-        raise ValueError(f"healthy_z_range must be finite with low < high, got {healthy_z_range!r}")
-    if not _is_real(reset_noise_scale) or not math.isfinite(reset_noise_scale) or reset_noise_scale < 0:
-        raise ValueError(f"reset_noise_scale must be a finite number >= 0, got {reset_noise_scale!r}")
-    if render_mode is not None and render_mode not in HumanoidWalkEnv.metadata["render_modes"]:
-        raise ValueError(
-            f"render_mode must be None or one of {HumanoidWalkEnv.metadata['render_modes']}, got {render_mode!r}"
-        )
-    for name, value in (("width", width), ("height", height)):
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-            raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
-
-
-def _is_real(value) -> bool:
-    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)

@@ -42,6 +42,29 @@ def test_physics_rate_stepping_is_bit_identical_to_v0s_one_call_stepping(control
     assert rewards == fast_rewards
 
 
+@pytest.mark.parametrize("frame_skip", [4, 3])
+def test_v1_position_motors_have_the_same_cap_on_both_stepping_paths(frame_skip):
+    # Regression (issue 21): on v1's one-call path (physics_rate_contacts=False) the motors got frame_skip
+    # times their cap, as only v0's bodies were rescaled; the joint angles were 0.67 rad apart after 8 steps.
+    def joint_angles(physics_rate_contacts: bool) -> np.ndarray:
+        env = gym.make("HumanoidWalk-v1", frame_skip=frame_skip, physics_rate_contacts=physics_rate_contacts)
+        env.reset(seed=3)
+        rng = np.random.default_rng(0)
+        rows = []
+        for k in range(30):
+            action = (0.6 * np.sin(0.15 * k + np.arange(17)) + 0.2 * rng.standard_normal(17)).astype(np.float32)
+            env.step(action)
+            rows.append(env.unwrapped.joint_positions())
+        env.close()
+        return np.array(rows)
+
+    one_call, per_physics_step = joint_angles(False), joint_angles(True)
+    if frame_skip == 4:  # a power of two: the rescaled cap is exact, so the paths agree bit for bit
+        np.testing.assert_array_equal(one_call, per_physics_step)
+    else:  # 1/3 rounds: the paths agree to rounding
+        np.testing.assert_allclose(one_call, per_physics_step, rtol=0, atol=1e-9)
+
+
 def test_counts_add_up_and_start_at_zero():
     env = gym.make("HumanoidWalk-v0")
     _, info = env.reset(seed=0)

@@ -1,0 +1,134 @@
+"""What runs at the physics rate: the actuator's command, then a list of substep hooks (the balance aid, the
+foot-contact counter, perturbations such as pushes), around every physics step of a control step.
+
+A hook is any object with these methods (subclass :class:`SubstepHook` and override what you need):
+
+- ``reset(env)``: at every ``env.reset()``, after the reset pose's contacts are computed (clear counters);
+- ``before_substep(env, k)``: before physics step ``k`` (0 is the first physics step after the reset):
+  apply forces or torques, change dynamics;
+- ``after_substep(env, k)``: after physics step ``k``: read what it did.
+
+``env`` is the ``HumanoidWalkEnv`` (``env.body``: the humanoid; ``env.body.client``: its PyBullet client;
+``env.physics_dt``: seconds per physics step). Hooks run in list order, after the actuator. An env with a
+hook steps the physics one step per ``stepSimulation`` call; the one exception is the contact counter at
+the control rate (``physics_rate_contacts=False``, no aid, not pd), whose ``after_substep`` then runs once
+after the control step's single call, with ``k`` its last physics step. docs/environment.md shows how to
+add a hook.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from humanoid_walk_env.actuators import Actuator
+from humanoid_walk_env.balance_assist import BalanceAssist
+from humanoid_walk_env.foot_contacts import FootContactCounter
+from humanoid_walk_env.sim import Simulation
+
+if TYPE_CHECKING:  # annotations only: the env imports this module
+    from humanoid_walk_env.walk_env import HumanoidWalkEnv
+
+
+class SubstepHook:
+    """A hook's three methods, each doing nothing: override the ones a hook needs (the loop calls only those)."""
+
+    def reset(self, env: HumanoidWalkEnv) -> None:
+        """At every env reset, after the reset pose's contacts are computed."""
+
+    def before_substep(self, env: HumanoidWalkEnv, k: int) -> None:
+        """Before physics step ``k`` since the reset (0-based)."""
+
+    def after_substep(self, env: HumanoidWalkEnv, k: int) -> None:
+        """After physics step ``k`` since the reset (0-based)."""
+
+
+def overrides(hook: Any, name: str) -> bool:
+    """Whether ``hook`` has a method ``name`` that does something (not ``SubstepHook``'s no-op)."""
+    method = getattr(type(hook), name, None)
+    return method is not None and method is not getattr(SubstepHook, name)
+
+
+class AssistHook(SubstepHook):
+    """The balance aid: its torque on the torso, recomputed before every physics step, and its account.
+
+    :param assist: the aid (gains and sums)
+    :param client: the body's PyBullet client
+    :param body_id: the body
+    """
+
+    def __init__(self, assist: BalanceAssist, client, body_id: int) -> None:
+        self.assist = assist
+        self._apply = assist.hook(client, body_id)
+
+    def reset(self, env: HumanoidWalkEnv) -> None:
+        self.assist.clear()
+
+    def before_substep(self, env: HumanoidWalkEnv, k: int) -> None:
+        self._apply()
+
+
+class ContactHook(SubstepHook):
+    """The foot-contact counter: one contact reading for both feet after every physics step.
+
+    :param counter: the counter (``foot_contacts.FootContactCounter``)
+    """
+
+    def __init__(self, counter: FootContactCounter) -> None:
+        self.counter = counter
+
+    def reset(self, env: HumanoidWalkEnv) -> None:
+        self.counter.reset()
+
+    def after_substep(self, env: HumanoidWalkEnv, k: int) -> None:
+        self.counter.sample()
+
+
+class SubstepLoop:
+    """Takes one control step's physics steps with the actuator and the hooks around each.
+
+    :param sim: the simulation; ``sim.manual_substeps`` False means one call per control step
+    :param actuator: the control mode's actuator (its ``before_substep`` runs first when ``per_substep``)
+    :param hooks: the substep hooks, in call order
+    :raises ValueError: a hook with ``before_substep`` on one-call stepping (it could not run per step)
+    """
+
+    def __init__(self, sim: Simulation, actuator: Actuator, hooks: list) -> None:
+        self.frame_skip = sim.frame_skip
+        self.one_call = not sim.manual_substeps
+        self.hooks = list(hooks)
+        self._call = sim.step_call
+        self._actuator = actuator.before_substep if actuator.per_substep and not self.one_call else None
+        # Only the methods a hook overrides: a no-op costs a call per physics step for nothing.
+        self._before = [h.before_substep for h in self.hooks if overrides(h, "before_substep")]
+        self._after = [h.after_substep for h in self.hooks if overrides(h, "after_substep")]
+        self._resets = [h.reset for h in self.hooks if overrides(h, "reset")]
+        if self.one_call and self._before:
+            raise ValueError("a hook with before_substep needs one physics step per stepSimulation call")
+        #: Physics steps taken since the reset.
+        self.physics_step = 0
+
+    def reset(self, env: HumanoidWalkEnv) -> None:
+        """Count physics steps from 0 and reset every hook."""
+        self.physics_step = 0
+        for reset in self._resets:
+            reset(env)
+
+    def run(self, env: HumanoidWalkEnv) -> None:
+        """Take one control step's physics steps."""
+        call, after = self._call, self._after
+        first = self.physics_step
+        self.physics_step = end = first + self.frame_skip
+        if self.one_call:  # v0's stepping: numSubSteps in one call, then what reads the result
+            call()
+            for f in after:
+                f(env, end - 1)
+            return
+        actuator, before = self._actuator, self._before
+        for k in range(first, end):
+            if actuator is not None:
+                actuator()
+            for f in before:
+                f(env, k)
+            call()
+            for f in after:
+                f(env, k)
