@@ -15,7 +15,7 @@ import gymnasium as gym
 
 import humanoid_walk_env
 from baselines import HandCodedGait, RandomAgent
-from humanoid_walk_env.metrics import run_policy
+from humanoid_walk_sb3 import run_policy
 
 POLICIES = ("random", "hand-coded", "hand-coded+feedback")
 

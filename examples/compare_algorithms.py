@@ -24,8 +24,8 @@ from stable_baselines3.common.monitor import Monitor
 import humanoid_walk_env
 import tree_agents
 from baselines import HandCodedGait, RandomAgent, sb3
-from humanoid_walk_env.metrics import WalkingMetricsCallback, run_policy
 from humanoid_walk_env.wrappers import PostureActions
+from humanoid_walk_sb3 import WalkingMetricsCallback, run_policy
 from tree_agents import NNDelayedQ, PartitionTreeQ
 from tree_agents.nn_delayed_q.make_env import wrap_for_nn_delayed_q
 

@@ -22,7 +22,7 @@ import gymnasium as gym
 import numpy as np
 
 import humanoid_walk_env  # noqa: F401  (registers the ids)
-from humanoid_walk_env.metrics import run_policy
+from humanoid_walk_sb3 import run_policy
 from tree_agents.nn_delayed_q import NNDelayedQ, wrap_for_nn_delayed_q
 
 #: The paper's settings and the options past it, each measured against the first.

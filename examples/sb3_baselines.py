@@ -17,7 +17,7 @@ import torch
 
 import humanoid_walk_env
 from baselines import sb3
-from humanoid_walk_env.metrics import WalkingMetricsCallback, run_policy
+from humanoid_walk_sb3 import WalkingMetricsCallback, run_policy
 
 WINDOW_STEPS = 2000  # control steps per velocity window, as in findings.md
 

@@ -14,8 +14,8 @@ import argparse
 import gymnasium as gym
 
 import humanoid_walk_env  # registers the env ids (and gives ENV_IDS)
-from humanoid_walk_env.metrics import WalkingMetricsCallback
 from humanoid_walk_env.wrappers import PostureActions
+from humanoid_walk_sb3 import WalkingMetricsCallback
 from tree_agents import PartitionTreeQ
 from tree_agents.tree_q.hyperparams import tree_q_hyperparams
 

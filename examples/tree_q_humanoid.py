@@ -22,8 +22,8 @@ import numpy as np
 
 import humanoid_walk_env  # noqa: F401  (registers the env ids)
 from baselines.random_agent import RandomAgent
-from humanoid_walk_env.metrics import WalkingMetricsCallback, run_policy
 from humanoid_walk_env.wrappers import PostureActions
+from humanoid_walk_sb3 import WalkingMetricsCallback, run_policy
 from tree_agents import PartitionTreeQ
 from tree_agents.tree_q import PAPER_SETTINGS
 from tree_agents.tree_q.hyperparams import tree_q_hyperparams

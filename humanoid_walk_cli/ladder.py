@@ -169,7 +169,7 @@ def first_episodes(agent: Any, venv: VecEnv, n_episodes: int, seed: int) -> list
     :return: ``EpisodeRecord``s with the aid's account
     """
     from humanoid_walk_env.metrics import WalkingMetrics
-    from humanoid_walk_env.metrics._env_facts import dt_and_mass, reset_infos, toppling_stiffness
+    from humanoid_walk_sb3.env_facts import dt_and_mass, reset_infos, toppling_stiffness
 
     dt, mass = dt_and_mass(venv)
     n = venv.num_envs

@@ -161,7 +161,7 @@ def make_curriculum(kwargs: dict[str, Any]) -> Any:
     """
     import inspect
 
-    from humanoid_walk_env.assist_curriculum import AssistCurriculum
+    from humanoid_walk_sb3.assist_curriculum import AssistCurriculum
 
     allowed = [p for p in inspect.signature(AssistCurriculum.__init__).parameters if p != "self"]
     unknown = [k for k in kwargs if k not in allowed]
@@ -275,7 +275,7 @@ def execute(
     from stable_baselines3.common.callbacks import CheckpointCallback
 
     from humanoid_walk_cli.progress import ProgressVecEnv, StopRequested
-    from humanoid_walk_env.metrics import WalkingMetricsCallback, run_policy
+    from humanoid_walk_sb3 import WalkingMetricsCallback, run_policy
 
     config, spec = run.config, run.spec
     run.run_dir.mkdir(parents=True, exist_ok=True)
@@ -376,7 +376,7 @@ def evaluate(
     :param assist_kp: evaluate at this aid level (``set_assist``, kd = kp / 10); None: the env's own
     """
     from humanoid_walk_cli.progress import ProgressVecEnv, StopRequested
-    from humanoid_walk_env.metrics import run_policy
+    from humanoid_walk_sb3 import run_policy
 
     seed = None if run.config.seed is None else run.config.seed + 10_000
     # As many envs as in training: SB3's set_env refuses any other number.

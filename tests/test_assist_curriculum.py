@@ -13,8 +13,8 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 import humanoid_walk_env  # noqa: F401
-from humanoid_walk_env.assist_curriculum import STATE_ATTRIBUTE, AssistCurriculum, ExplorationBoost
 from humanoid_walk_env.wrappers import PostureActions
+from humanoid_walk_sb3.assist_curriculum import STATE_ATTRIBUTE, AssistCurriculum, ExplorationBoost
 
 # Any episode meets this criterion (no length or speed asked): every window lowers the aid.
 ALWAYS = {"min_episode_length": 0, "min_velocity": -100.0, "velocity_fraction": 0.0, "window": 1}

@@ -13,8 +13,8 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
 import humanoid_walk_env  # noqa: F401  (registers the ids)
 from humanoid_walk_env import HumanoidWalkEnv
-from humanoid_walk_env.metrics import run_policy
 from humanoid_walk_env.wrappers import PostureActions
+from humanoid_walk_sb3 import run_policy
 
 
 class _HoldStartPose:

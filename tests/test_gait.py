@@ -15,10 +15,11 @@ import pytest
 import humanoid_walk_env  # noqa: F401
 from baselines import HandCodedGait
 from humanoid_walk_env.foot_contacts import HEEL_STRIKE, TOE_OFF, FootContacts, FootEvent
-from humanoid_walk_env.metrics import WalkingMetrics, run_policy
+from humanoid_walk_env.metrics import WalkingMetrics
 from humanoid_walk_env.metrics.gait_events import window_tally
 from humanoid_walk_env.metrics.gait_parameters import gait_parameters, symmetry_index
 from humanoid_walk_env.metrics.records_writer import interval_scalars
+from humanoid_walk_sb3 import run_policy
 
 DT = 0.01  # seconds per physics step of the synthetic sequences
 MIN_SWING = 5

@@ -10,7 +10,7 @@ import pytest
 
 import humanoid_walk_env  # noqa: F401  (registers the ids)
 from baselines import HandCodedGait
-from humanoid_walk_env.metrics import run_policy
+from humanoid_walk_sb3 import run_policy
 
 
 def plain_loop_distance(gait, env, steps):

@@ -19,10 +19,9 @@ from humanoid_walk_env.metrics import (
     KEY_FALLS_PER_MIN,
     KEY_FORWARD_VELOCITY,
     WalkingMetrics,
-    WalkingMetricsCallback,
-    run_policy,
 )
 from humanoid_walk_env.wrappers import PostureActions
+from humanoid_walk_sb3 import WalkingMetricsCallback, run_policy
 
 DT, MASS, G = 0.1, 10.0, 9.81
 

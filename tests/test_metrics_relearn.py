@@ -9,8 +9,8 @@ from stable_baselines3 import DQN
 from stable_baselines3.common.callbacks import BaseCallback
 
 import humanoid_walk_env  # noqa: F401  (registers the ids)
-from humanoid_walk_env.metrics import WalkingMetricsCallback
 from humanoid_walk_env.wrappers import PostureActions
+from humanoid_walk_sb3 import WalkingMetricsCallback
 
 
 class FirstStepRecorder(BaseCallback):

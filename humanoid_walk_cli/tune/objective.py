@@ -17,7 +17,7 @@ from humanoid_walk_cli.parsing import UsageError
 from humanoid_walk_cli.train import DEFAULT_TIMESTEPS, PreparedRun, TrainConfig, build_venv, prepare
 from humanoid_walk_cli.tune.pruning import TrialEvalCallback
 from humanoid_walk_cli.tune.spaces import search_space
-from humanoid_walk_env.metrics import run_policy
+from humanoid_walk_sb3 import run_policy
 
 #: Sampled keys that are arguments of the env wrapper rather than of the algorithm, per algo:
 #: NNDelayedQ takes its scale set from the ScaledControllerActions wrapper it runs in.

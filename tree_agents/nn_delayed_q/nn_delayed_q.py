@@ -29,7 +29,7 @@ from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
 from stable_baselines3.common.vec_env import VecEnv
 
-from humanoid_walk_env.metrics import WalkingMetricsCallback
+from humanoid_walk_sb3 import WalkingMetricsCallback
 from tree_agents.common import (
     check_fraction,
     check_int,

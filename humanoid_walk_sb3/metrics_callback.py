@@ -6,7 +6,6 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.logger import TensorBoardOutputFormat
 from torch.utils.tensorboard import SummaryWriter
 
-from humanoid_walk_env.metrics._env_facts import dt_and_mass, reset_infos, toppling_stiffness
 from humanoid_walk_env.metrics.records_writer import (
     ScalarWriter,
     episode_scalars,
@@ -14,6 +13,7 @@ from humanoid_walk_env.metrics.records_writer import (
     write_records,
 )
 from humanoid_walk_env.metrics.walking_metrics import WalkingMetrics
+from humanoid_walk_sb3.env_facts import dt_and_mass, reset_infos, toppling_stiffness
 
 
 class WalkingMetricsCallback(BaseCallback):

@@ -10,9 +10,9 @@ import numpy as np
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
 from torch.utils.tensorboard import SummaryWriter
 
-from humanoid_walk_env.metrics._env_facts import dt_and_mass, reset_infos, toppling_stiffness
 from humanoid_walk_env.metrics.records_writer import write_records
 from humanoid_walk_env.metrics.walking_metrics import WalkingMetrics
+from humanoid_walk_sb3.env_facts import dt_and_mass, reset_infos, toppling_stiffness
 
 
 class PredictPolicy(Protocol):
