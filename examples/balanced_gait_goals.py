@@ -98,7 +98,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5, help="reset seeds 0..n-1 of the unperturbed runs")
     parser.add_argument("--quick", action="store_true", help="the two grounds only (no pushes, no speeds)")
     args = parser.parse_args()
-    print("| run | no fall | distance (m) | max drift (m) | min duty factor | max flight | mean CoT |")
+    print("| run | no fall | distance (m) | max drift (m) | min duty factor | max raw contact flight | mean CoT |")
     print("|---|---|---|---|---|---|---|")
     for env_id in ("HumanoidWalk-v1", "HumanoidWalkSlippery-v1"):
         print(row(f"{env_id}, seeds 0-{args.seeds - 1}", [episode(env_id, s) for s in range(args.seeds)]), flush=True)

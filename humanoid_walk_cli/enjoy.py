@@ -192,6 +192,7 @@ def watch(
         raise UsageError(f"--env-kwargs: {error}") from error
     base = env.unwrapped
     aid = f"aid kp {base.assist_kp:g}" if getattr(base, "balance_assist", False) else "no aid"
+    print(f"enjoy: {spec.label} on {env_id} ({aid})", flush=True)  # the console names the aid level
     try:
         agent = load_agent(spec, run_dir, env_id, config, env)
         results = [_episode(agent, env, deterministic, None if seed is None else seed + k) for k in range(episodes)]

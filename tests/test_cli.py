@@ -16,6 +16,7 @@ import pytest
 
 from humanoid_walk_cli.algos import ALGOS
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
+from humanoid_walk_env.metrics.gait_parameters import GAIT_WORDS
 
 CLI = str(pathlib.Path(sys.executable).parent / "humanoid-walk")
 ENVS = ("HumanoidWalk-v0", "HumanoidWalkSlippery-v0")
@@ -49,7 +50,7 @@ def test_tiny_compare_writes_every_file_with_every_agent(tmp_path: pathlib.Path)
     pairs = {(e, a) for e in ENVS for a, spec in ALGOS.items() if spec.supports(e)}
     assert {(r["env_id"], r["algo"]) for r in rows} == pairs
     # Every agent's gait has its biomechanical word (n/a when the evaluation was too short for a stride).
-    assert all(r["eval_gait"] in ("walk", "run", "hop", "skip", "n/a") for r in rows), [r["eval_gait"] for r in rows]
+    assert all(r["eval_gait"] in GAIT_WORDS for r in rows), [r["eval_gait"] for r in rows]
     # Every row names its aid level: on v0 every agent's YAML entry asks for the aid (kp 1500).
     assert {r["aid"] for r in rows} == {"aid kp 1500"}, [r["aid"] for r in rows]
     markdown = (out / "results.md").read_text()
@@ -262,11 +263,13 @@ def test_enjoy_env_kwargs_override_the_trained_env(tmp_path: pathlib.Path) -> No
     def first_episode(*extra: str) -> str:
         done = run_cli("enjoy", "--algo", "hand-coded", "-f", "logs", *extra, cwd=tmp_path)
         assert done.returncode == 0, done.stderr[-3000:]
-        return next(line for line in done.stdout.splitlines() if line.startswith("episode 0"))
+        aid = next(line for line in done.stdout.splitlines() if line.startswith("enjoy: hand-coded gait on"))
+        return aid + " / " + next(line for line in done.stdout.splitlines() if line.startswith("episode 0"))
 
-    assert "1000 steps (time limit)" in first_episode()  # trained with the aid: the gait walks the episode
+    aided = first_episode()
+    assert "1000 steps (time limit)" in aided and "(aid kp 1500)" in aided  # the gait walks the episode
     unaided = first_episode("--env-kwargs", "balance_assist:false")
-    assert "(fell)" in unaided  # without the aid it falls within about a second
+    assert "(fell)" in unaided and "(no aid)" in unaided  # without the aid it falls within about a second
     bad = run_cli("enjoy", "--algo", "hand-coded", "-f", "logs", "--env-kwargs", "frction:0.1", cwd=tmp_path)
     assert bad.returncode == 2 and "--env-kwargs: unknown key 'frction'" in bad.stderr
     bad = run_cli("enjoy", "--algo", "hand-coded", "-f", "logs", "--env-kwargs", "friction:-1", cwd=tmp_path)

@@ -286,3 +286,65 @@ def test_kicks_while_falling_are_no_gait():
     assert all(e.gait.gait == "n/a" for e in metrics.episodes)
     _no_nan(p)
     env.close()
+
+
+def _events(raw: list[tuple[int, int, str]]) -> list[FootEvent]:
+    """FootEvents from (physics step, foot, kind), numbered in the list's order (the order they came in)."""
+    return [FootEvent(i, step, foot, kind, 0.5 * step / 100, 0.0) for i, (step, foot, kind) in enumerate(raw)]
+
+
+def test_a_no_flight_gait_whose_strikes_do_not_alternate_is_a_shuffle_not_a_walk():
+    """The left foot lands once every 250 steps and stands; the right steps four times in between: no
+    flight, duty factors 0.98 and 0.76, but 3 of 5 successive strikes are by the same foot (it was "walk")."""
+    raw = []
+    for group in range(3):
+        s = 100 + 250 * group
+        raw += [(s, 0, HEEL_STRIKE), (s + 244, 0, TOE_OFF)]
+        for k, stance in zip((50, 100, 150, 200), (45, 45, 45, 55)):
+            raw += [(s + k, 1, HEEL_STRIKE), (s + k + stance - 1, 1, TOE_OFF)]
+    raw.sort()
+    tally = window_tally(_events(raw), 99, 849, MIN_SWING, DT)
+    assert tally.repeats == 9 and tally.alternations == 5
+    p = gait_parameters(tally)
+    assert p.flight == 0.0 and p.duty_factor >= 0.5
+    assert p.gait == "shuffle" and not p.walks
+
+
+def test_a_late_toe_off_is_taken_in_step_order():
+    """The env declares a toe-off ``min_swing_steps`` after its step, so it can come after the other foot's
+    next strike; a window that ends between the two still ends the stance at the toe-off's step (it used to
+    stop reading at the later strike and leave the stance open to the window's end)."""
+    raw = [(10, 0, HEEL_STRIKE), (50, 1, HEEL_STRIKE), (40, 0, TOE_OFF)]  # the order the env appends them
+    late = window_tally(_events(raw), 0, 45, MIN_SWING, DT)
+    ordered = window_tally(_events(sorted(raw)), 0, 45, MIN_SWING, DT)
+    assert late.stance_steps == ordered.stance_steps == [31, 0]
+    assert late.flight_steps == ordered.flight_steps == 45 - 31
+
+
+def test_a_falls_cut_off_second_takes_its_own_raw_contact_counts():
+    """Each part of a fallen episode (the gait, the cut-off fall) holds the raw contact counts of its own
+    physics steps: left + right - both + neither = its steps (the kept part held the whole episode's)."""
+    from humanoid_walk_env.metrics.gait_events import GaitEvents
+
+    env = gym.make("HumanoidWalk-v0")
+    gait = HandCodedGait(env)
+    obs, info = env.reset(seed=0)
+    events = GaitEvents(1, fall_seconds=0.25)
+    events.start([info])
+    state = None
+    for _ in range(300):
+        action, state = gait.predict(obs, state)
+        obs, _, terminated, _, info = env.step(action)
+        events.update(0, info)
+        if terminated:
+            break
+    assert terminated
+    env_state = events._envs[0]
+    parts = env_state.tallies(env_state.first, 0, cut_steps=60)  # 0.25 s of 240 Hz physics
+    assert len(parts) == 2 and all(t.physics_steps > 0 for t in parts)
+    for t in parts:
+        left, right = t.contact_steps
+        assert left + right - t.contact_double_steps + t.contact_flight_steps == t.physics_steps
+    assert sum(t.physics_steps for t in parts) == info["foot_contacts"].physics_steps
+    assert sum(t.contact_flight_steps for t in parts) == info["foot_contacts"].flight_steps
+    env.close()

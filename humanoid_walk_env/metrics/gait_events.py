@@ -41,7 +41,8 @@ def window_tally(
     foot's; each is counted in the window of its second strike. The raw contact counts and the
     displacement are not filled in here.
 
-    :param events: the episode's events, in order
+    :param events: the episode's events (in any order: they are taken in order of their physics step; the
+        env appends a toe-off ``min_swing_steps`` after its step, so it can follow the other foot's strike)
     :param start: physics step before the window (0: the reset)
     :param end: the window's last physics step
     :param min_swing_steps: the env's debounce (``FootContacts.min_swing_steps``)
@@ -61,7 +62,7 @@ def window_tally(
 
     previous: FootEvent | None = None
     last_strike: list[FootEvent | None] = [None, None]
-    for event in events:
+    for event in sorted(events, key=lambda e: e.step):  # stable: same-step events keep their order
         if event.step > end:
             break
         if event.kind == HEEL_STRIKE:
@@ -114,6 +115,9 @@ class _EnvState:
         self.missed = 0
         self.first = start  # counts at the reset (None: not given; then zeros)
         self.latest = start
+        # The counts after each step, by physics step: a fall's cut-off part gets its own raw counts.
+        self.count_steps: list[int] = [] if start is None else [start.physics_steps]
+        self.counts: list[FootContacts] = [] if start is None else [start]
         self.window_start = start  # counts at the open interval's start
         self.window_missed = 0
         # (physics step, torso x, torso y) after each step, from the reset (when its position is known).
@@ -129,6 +133,8 @@ class _EnvState:
             self.events.append(event)
             self.next_index = event.index + 1
         self.latest = contacts
+        self.count_steps.append(contacts.physics_steps)
+        self.counts.append(contacts)
         if x is not None and y is not None:
             self.trace.append((contacts.physics_steps, float(x), float(y)))
 
@@ -140,16 +146,27 @@ class _EnvState:
         _, x, y = self.trace[max(k, 0)]
         return x, y
 
+    def _counts_at(self, step: int, since: FootContacts | None) -> FootContacts | None:
+        """The counts of the last step at or before physics step ``step`` (``since`` if none is after it)."""
+        k = bisect.bisect_right(self.count_steps, step) - 1
+        start = since.physics_steps if since is not None else 0
+        if k < 0 or self.count_steps[k] <= start:
+            return since
+        return self.counts[k]
+
     def tallies(self, since: FootContacts | None, missed: int, cut_steps: int = 0) -> list[GaitTally]:
         """The raw tallies from ``since`` to now: one, or two when the last ``cut_steps`` (a fall) are cut
-        off into a tally of their own with no strides (pooled as unsteady)."""
+        off into a tally of their own with no strides (pooled as unsteady). The cut falls on a step the
+        env reported, so that each part gets the raw contact counts of its own physics steps."""
         now = self.latest
         if now is None:
             return []
         initial = self.first.stance if self.first is not None else (False, False)
         start = since.physics_steps if since is not None else 0
         end = now.physics_steps
-        kept_end = max(start, end - cut_steps)
+        kept = now if cut_steps <= 0 else self._counts_at(end - cut_steps, since)
+        kept_end = kept.physics_steps if kept is not None else 0
+        kept_end = max(start, kept_end)
         tally = window_tally(self.events, start, kept_end, now.min_swing_steps, now.step_seconds, initial)
         tally.sample_steps = now.sample_steps
         tally.missed_events = missed
@@ -158,13 +175,20 @@ class _EnvState:
             tally.dx, tally.dy = finish[0] - begin[0], finish[1] - begin[1]
             tally.displacement_known = True
         fall = GaitTally(physics_steps=end - kept_end, step_seconds=now.step_seconds, sample_steps=now.sample_steps)
-        # The raw contact counts come with the counts the env reported; they go with the kept part.
-        counted = tally if tally.physics_steps > 0 else fall
-        for k in (0, 1):
-            counted.contact_steps[k] = now.contact_steps[k] - (since.contact_steps[k] if since else 0)
-        counted.contact_double_steps = now.double_steps - (since.double_steps if since else 0)
-        counted.contact_flight_steps = now.flight_steps - (since.flight_steps if since else 0)
+        # The raw contact counts of each part: from the counts the env reported at its ends.
+        _raw_counts(tally, since, kept)
+        _raw_counts(fall, kept, now)
         return [t for t in (tally, fall) if t.physics_steps > 0 or t is tally]
+
+
+def _raw_counts(tally: GaitTally, first: FootContacts | None, last: FootContacts | None) -> None:
+    """Fill ``tally``'s raw contact counts with those between two reports (None: the reset's zeros)."""
+    if last is None:
+        return
+    for k in (0, 1):
+        tally.contact_steps[k] = last.contact_steps[k] - (first.contact_steps[k] if first else 0)
+    tally.contact_double_steps = last.double_steps - (first.double_steps if first else 0)
+    tally.contact_flight_steps = last.flight_steps - (first.flight_steps if first else 0)
 
 
 class GaitEvents:

@@ -19,7 +19,11 @@ KEY_PREFIX = "gait/"
 FLIGHT_TOLERANCE = 0.01
 #: Duty factor at or above which a gait can be a walk (Alexander 1989: walking > 0.5, running < 0.5).
 WALK_DUTY_FACTOR = 0.5
-GAIT_WORDS = ("walk", "run", "hop", "skip", "n/a")
+#: Share of successive heel strikes that must be by the other foot for a gait to be a walk: a no-flight
+#: gait whose one foot steps again and again while the other stays down is a limp or a shuffle, not a walk.
+#: (BalancedGait: 0.94 over an episode; a stray repeat or a two-footed landing is forgiven.)
+WALK_ALTERNATION = 0.75
+GAIT_WORDS = ("walk", "run", "hop", "skip", "shuffle", "n/a")
 #: Strides of each foot a window (an episode, or its part in an interval) needs to show a steady gait: a
 #: body that falls within a second kicks its feet a few times on the way down, which is no gait.
 MIN_STRIDES = 2
@@ -153,9 +157,10 @@ class GaitTally:
 class GaitParameters:
     """The gait of one window. ``None`` where undefined; ``reason`` says why (empty when all is measured).
 
-    :param gait: "walk" (no flight phase and duty factor >= 0.5), "run" (alternating feet with flight),
-        "hop" (both feet land together, or one foot lands again and again), "skip" (each foot lands
-        twice in a row, with flight), or "n/a"
+    :param gait: "walk" (no flight phase, duty factor >= 0.5 and alternating heel strikes), "shuffle"
+        (no flight phase, but the heel strikes do not alternate: one foot steps again and again, a limp),
+        "run" (alternating feet with flight), "hop" (both feet land together, or one foot lands again and
+        again), "skip" (each foot lands twice in a row, with flight), or "n/a"
     :param reason: why figures are missing, or ""
     :param duration: seconds of steady gait the figures cover (with no steady gait: seconds of the window)
     :param contact_rate: "physics" (contacts read after every physics step) or "control" (once per control
@@ -210,7 +215,8 @@ class GaitParameters:
 
     @property
     def walks(self) -> bool:
-        """True if the gait is a walk in the biomechanical sense (no flight phase, duty factor >= 0.5)."""
+        """True if the gait is a walk in the biomechanical sense (no flight phase, duty factor >= 0.5,
+        alternating heel strikes)."""
         return self.gait == "walk"
 
     def scalars(self) -> dict[str, float]:
@@ -272,8 +278,10 @@ def classify(tally: GaitTally, duty_factor: float, flight: float) -> str:
     :param duty_factor: mean stance fraction of the two feet
     :param flight: fraction of the time with neither foot in stance
     """
+    successive = tally.alternations + tally.repeats + tally.together
+    alternating = successive > 0 and tally.alternations >= WALK_ALTERNATION * successive
     if flight <= FLIGHT_TOLERANCE and duty_factor >= WALK_DUTY_FACTOR:
-        return "walk"
+        return "walk" if alternating else "shuffle"
     if tally.together >= max(tally.alternations, tally.repeats) and tally.together > 0:
         return "hop"  # both feet land at once
     if tally.repeats >= 2 * tally.alternations:
