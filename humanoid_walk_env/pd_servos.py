@@ -18,6 +18,15 @@ takes, with the true inertia of the loaded body, contacts included: no chatter a
 "stable PD" with the mass matrix's ``M_ii`` was tried first: stable, but it weakened every stance joint,
 whose real load is the whole body, and the body crumpled.) The offsets are plain ``TORQUE_CONTROL``
 torques sent beside the motors.
+
+A joint with ``kd < kp * dt`` (``kd = 0`` included) has a zero-torque velocity beyond its target within one
+physics step; Bullet's motor cannot aim past it (``positionGain`` over 1 is unstable), so before issue 21
+such a joint got gain 1: a deadbeat position servo, aimed at the target within a step, which on a light
+link reached it and stopped there (a hidden damper, not the spring asked for). Such joints now get the PD
+torque itself, ``kp * (q* - q) - kd * qd`` within the torque limit, as a ``TORQUE_CONTROL`` torque beside
+the offsets: the spring-damper of those gains, explicit (stable while ``kp * dt^2 / I`` stays under about
+2; low damping is the explicit scheme's easy case). The default and tuned gains have ``kd >= kp / 50``,
+far above ``kp * dt``: they are unchanged, bit for bit.
 """
 
 from __future__ import annotations
@@ -139,6 +148,8 @@ class PDServos:
         # (a pure spring, kd = 0, aims at the target in one step: gain 1).
         with np.errstate(divide="ignore"):
             self._position_gains = np.where(self.kd > 0, np.minimum(self.dt * self.kp / self.kd, 1.0), 1.0).tolist()
+        # Joints whose zero-torque velocity lies beyond the target within one step: explicit PD torques.
+        self._springs = [i for i in range(n) if self.kd[i] < self.kp[i] * self.dt]
         self._velocity_gains = [1.0] * n
         self._targets = np.zeros(n)
         self._target_list = [0.0] * n
@@ -174,12 +185,16 @@ class PDServos:
         # velocity within the step (light links, high damping), the solver applies only what reaching
         # that velocity takes, with the true inertia of the loaded body (contacts included).
         # (joint state: angle, velocity, reaction forces, motor torque)
+        states = self._get_joints()
         force = [
             min(abs(kp * (target - joint[0]) - kd * joint[1]), limit)
             for kp, kd, target, limit, joint in zip(
-                self._kp_list, self._kd_list, self._target_list, self._limit_list, self._get_joints()
+                self._kp_list, self._kd_list, self._target_list, self._limit_list, states
             )
         ]
+        if self._springs:
+            self._apply_springs(force, states)
+            return
         self._motors(
             targetPositions=self._target_list,
             forces=force,
@@ -188,3 +203,20 @@ class PDServos:
         )
         if self._offset_list is not None:
             self._torques(forces=self._offset_list)
+
+    def _apply_springs(self, force: list[float], states: tuple) -> None:
+        """``apply`` with some joints (``kd < kp * dt``) driven by their explicit PD torque instead of the motor."""
+        torques = self._offsets.copy()
+        for i in self._springs:
+            q, qd = states[i][0], states[i][1]
+            limit = self._limit_list[i]
+            torques[i] += min(max(self._kp_list[i] * (self._target_list[i] - q) - self._kd_list[i] * qd, -limit), limit)
+            force[i] = 0.0  # the motor lets go of this joint
+        self._motors(
+            targetPositions=self._target_list,
+            forces=force,
+            positionGains=self._position_gains,
+            velocityGains=self._velocity_gains,
+        )
+        self._torques(forces=torques.tolist())
+        self.offsets = torques  # the env adds these to the motors' reported torques

@@ -137,6 +137,44 @@ def test_stiff_pd_servos_hold_the_pose_without_chatter_and_offsets_add_torque():
     env.close()
 
 
+def test_a_pd_servo_without_damping_is_a_spring_not_a_deadbeat_servo():
+    """kd < kp * dt (here kd = 0): the joint must swing as the undamped spring kp asks. Bullet's motor aimed
+    at the target within one physics step (gain 1) settled it at the target within a swing: a hidden damper."""
+    import pybullet
+    import pybullet_data
+    from pybullet_utils.bullet_client import BulletClient
+
+    from humanoid_walk_env.pd_servos import PDServos
+
+    client = BulletClient(connection_mode=pybullet.DIRECT)
+    client.setAdditionalSearchPath(pybullet_data.getDataPath())
+    body = client.loadURDF("cartpole.urdf", useFixedBase=True)  # joint 1: the pole's hinge, I about 0.033
+    client.setGravity(0, 0, 0)
+    dt = 1 / 240
+    client.setTimeStep(dt)
+    for joint in range(client.getNumJoints(body)):
+        client.setJointMotorControl2(body, joint, pybullet.VELOCITY_CONTROL, force=0)
+
+    def swing(kd: float) -> np.ndarray:
+        client.resetJointState(body, 1, 0.0, 0.0)
+        servos = PDServos(client, body, [1], np.array([300.0]), np.array([kd]), np.array([1e4]), dt)
+        servos.command(np.array([0.5]), np.array([0.0]))
+        angles = []
+        for _ in range(240):
+            servos.apply()
+            client.stepSimulation()
+            angles.append(client.getJointState(body, 1)[0])
+        return np.array(angles)
+
+    spring = swing(0.0)
+    # Undamped (but for Bullet's own link damping): it still swings about +-0.3 rad or more around the target
+    # in the second half-second.
+    assert spring[120:].max() > 0.8 and spring[120:].min() < 0.2
+    damped = swing(30.0)  # kd >= kp * dt: the motor path, a damped servo that settles
+    assert np.ptp(damped[120:]) < 0.05 and abs(damped[-1] - 0.5) < 0.05
+    client.disconnect()
+
+
 def test_v1_aided_torque_is_sent_once_per_physics_step():
     """An aid of zero gains must leave a v1 torque episode as it is unaided: v0's aided torque path sends
     the command twice on each control step's first physics step (Bullet adds them up), v1's must not."""
