@@ -57,12 +57,39 @@ def test_info_torque_is_the_torque_the_aid_law_gives():
     assert compared > 10  # the aid actually pushed in this test, not only near zero
 
 
-def test_info_power_is_the_mean_over_physics_steps():
-    env = HumanoidWalkEnv(balance_assist=True, frame_skip=4)
-    env.reset(seed=0)
-    _, _, _, _, info = env.step(np.zeros(17, dtype=np.float32))
-    assert len(info["assist_torque"]) == 3
-    assert info["assist_positive_power"] >= max(info["assist_power"], 0.0)
+def test_info_torque_and_power_are_means_over_the_physics_steps():
+    """A substep hook computes the aid's law before each of the 4 physics steps (the state it acts on):
+    ``info`` holds the means of its torque, of tau . omega and of the positive part (the test used to check
+    only the torque's length and that positive >= mean)."""
+    from humanoid_walk_env.substeps import SubstepHook
+
+    class Recorder(SubstepHook):
+        def __init__(self) -> None:
+            self.rows: list[tuple[np.ndarray, float]] = []
+
+        def before_substep(self, env, k: int) -> None:
+            tau = _independent_torque(env, 900.0, 60.0, 300.0, 30.0)
+            _, w = env.body.client.getBaseVelocity(env.body.body_id)
+            self.rows.append((tau, float(np.dot(tau, w))))
+
+    recorder = Recorder()
+    env = HumanoidWalkEnv(balance_assist=True, assist_kp=900.0, assist_kd=60.0, frame_skip=4, substep_hooks=[recorder])
+    env.reset(seed=1)
+    rng = np.random.default_rng(0)
+    spread = 0.0
+    for _ in range(60):
+        recorder.rows.clear()
+        _, _, terminated, _, info = env.step(rng.uniform(-0.3, 0.3, 17).astype(np.float32))
+        assert len(recorder.rows) == 4
+        torques = np.array([t for t, _ in recorder.rows])
+        powers = np.array([p for _, p in recorder.rows])
+        np.testing.assert_allclose(info["assist_torque"], torques.mean(axis=0), rtol=1e-6, atol=1e-6)
+        assert info["assist_power"] == pytest.approx(powers.mean(), rel=1e-6, abs=1e-6)
+        assert info["assist_positive_power"] == pytest.approx(np.maximum(powers, 0.0).mean(), rel=1e-6, abs=1e-6)
+        spread = max(spread, float(np.ptp(torques[:, 1])))
+        if terminated:
+            break
+    assert spread > 1.0  # the torque changed within a control step: a mean, not one sample
     env.close()
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import gc
-import resource
+import os
 
 import gymnasium as gym
 import numpy as np
@@ -292,13 +292,21 @@ def test_close_twice_and_many_make_close_cycles_do_not_grow_memory():
             env.close()
             env.close()
 
+    def rss_kib() -> int:
+        # The resident set now (Linux), not ru_maxrss: a high-water mark set earlier in the process (another
+        # test's envs) would hide any growth here.
+        with open("/proc/self/status") as status:
+            return next(int(line.split()[1]) for line in status if line.startswith("VmRSS:"))
+
+    if not os.path.exists("/proc/self/status"):
+        pytest.skip("needs /proc/self/status (Linux) for the resident set")
     cycle(20)  # warm up allocator caches
     gc.collect()
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    before = rss_kib()
     cycle(200)
     gc.collect()
-    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    assert after - before < 50_000  # KiB: a leaked client with its body would cost far more over 200 cycles
+    # Measured: 0.3 MiB over 200 closed cycles; one env left open costs about 30 MiB (its client and body).
+    assert rss_kib() - before < 20_000
 
 
 def test_vec_env_step_rate_path_runs_with_monitor():

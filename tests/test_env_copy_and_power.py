@@ -15,12 +15,23 @@ import humanoid_walk_env  # noqa: F401  (registers the ids)
 from humanoid_walk_env.walk_env import JOINT_VELOCITY_SCALE
 from humanoid_walk_env.wrappers import PostureActions
 
+# Every control mode on both bodies, with and without the aid (the pd servos and v1 were left out once).
 CONFIGS = [
-    {},
-    {"balance_assist": True},
-    {"control": "torque"},
-    {"control": "torque", "balance_assist": True},
+    ("HumanoidWalk-v0", {}),
+    ("HumanoidWalk-v0", {"balance_assist": True}),
+    ("HumanoidWalk-v0", {"control": "torque"}),
+    ("HumanoidWalk-v0", {"control": "torque", "balance_assist": True}),
+    ("HumanoidWalk-v0", {"control": "pd"}),
+    ("HumanoidWalk-v1", {}),
+    ("HumanoidWalk-v1", {"control": "torque", "balance_assist": True}),
+    ("HumanoidWalk-v1", {"control": "pd"}),
+    ("HumanoidWalk-v1", {"control": "pd", "balance_assist": True}),
 ]
+
+
+def _config_id(config) -> str:
+    env_id, kwargs = config
+    return env_id + ":" + (",".join(f"{k}={v}" for k, v in kwargs.items()) or "default")
 
 
 def rollout(env, actions):
@@ -28,10 +39,11 @@ def rollout(env, actions):
 
 
 @pytest.mark.parametrize("copier", [lambda e: pickle.loads(pickle.dumps(e)), copy.deepcopy], ids=["pickle", "deepcopy"])
-@pytest.mark.parametrize("kwargs", CONFIGS, ids=lambda kw: ",".join(f"{k}={v}" for k, v in kw.items()) or "default")
-def test_a_copy_continues_the_same_world(kwargs, copier):
-    actions = np.random.default_rng(1).uniform(-1, 1, (40, 17)).astype(np.float32)
-    original, reference = gym.make("HumanoidWalk-v0", **kwargs), gym.make("HumanoidWalk-v0", **kwargs)
+@pytest.mark.parametrize("config", CONFIGS, ids=_config_id)
+def test_a_copy_continues_the_same_world(config, copier):
+    env_id, kwargs = config
+    original, reference = gym.make(env_id, **kwargs), gym.make(env_id, **kwargs)
+    actions = np.random.default_rng(1).uniform(-1, 1, (40, *original.action_space.shape)).astype(np.float32)
     for env in (original, reference):
         env.reset(seed=3)
         rollout(env, actions[:15])

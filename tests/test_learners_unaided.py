@@ -4,6 +4,7 @@ v1 YAML entries, PartitionTreeQ and NNDelayedQ (both phases) with BalancedGait. 
 from __future__ import annotations
 
 import pathlib
+import re
 
 import gymnasium as gym
 import numpy as np
@@ -81,10 +82,12 @@ def test_tree_q_learns_over_balanced_gait_and_splits_on_named_entries():
     model = PartitionTreeQ("TreeQPolicy", env, seed=0, min_samples_split=10, min_samples_leaf=3, max_leaves=8)
     model.learn(150)
     text = model.export_text(decimals=2)
-    assert "state 0" in text
-    names = env.observation_names
-    if "|---" in text.splitlines()[0]:  # the tree split: its tests name observation entries
-        assert any(name in text for name in names)
+    assert model.table is not None and model.table.n_leaves > 1  # it split (8 leaves at this seed and budget)
+    # Every test of the tree names an observation entry of the wrapped env.
+    tests = re.findall(r"\|--- (\S+) (?:<|>=) ", text)
+    assert len(tests) == 2 * (model.table.n_leaves - 1), text
+    assert set(tests) <= set(env.observation_names), set(tests) - set(env.observation_names)
+    assert text.count("state ") == model.table.n_leaves
     action, _ = model.predict(env.reset(seed=0)[0], deterministic=True)
     assert env.action_space.contains(int(action))
 

@@ -47,8 +47,12 @@ def test_a_shipped_model_is_small_bufferless_unaided_and_configured(run_dir):
         assert config["env_kwargs"].get("balance_assist") is False
 
 
-@pytest.mark.parametrize("run_dir", RUNS[:1], ids=[f"{a}/{e}_{n}" for a, e, n in map(run_of, RUNS[:1])])
-def test_enjoy_plays_a_shipped_model(run_dir):
+UNAIDED = [r for r in RUNS if run_of(r)[1].endswith("-v1")]
+WEANED = [r for r in RUNS if not run_of(r)[1].endswith("-v1")][:1]
+
+
+def _enjoy(run_dir: pathlib.Path) -> tuple[str, float, int]:
+    """``enjoy`` of one shipped run: its console, episode 0's distance (m) and length (control steps)."""
     algo, env_id, exp_id = run_of(run_dir)
     env = {**os.environ, "MPLBACKEND": "Agg"}
     done = subprocess.run(
@@ -58,4 +62,22 @@ def test_enjoy_plays_a_shipped_model(run_dir):
     assert done.returncode == 0, done.stderr[-3000:]
     match = re.search(r"episode 0: distance (-?[\d.]+) m, velocity (-?[\d.]+) m/s, (\d+) steps", done.stdout)
     assert match, done.stdout
-    assert float(match.group(1)) > 5.0  # it walks, with no aid
+    return done.stdout, float(match.group(1)), int(match.group(3))
+
+
+@pytest.mark.parametrize("run_dir", UNAIDED, ids=[f"{a}/{e}_{n}" for a, e, n in map(run_of, UNAIDED)])
+def test_enjoy_plays_a_shipped_unaided_walker_a_full_episode(run_dir):
+    """Every v1 walker, with no aid: 15-17 m in the full 1,000 steps when shipped (issue 21: the only
+    played model used to be the aided v0 DQN, under a "no aid" comment)."""
+    stdout, distance, length = _enjoy(run_dir)
+    assert "(no aid)" in stdout.splitlines()[0] or "(no aid)" in stdout
+    assert distance > 12.0 and length == 1000  # it walks the whole episode: no fall forward
+
+
+@pytest.mark.parametrize("run_dir", WEANED, ids=[f"{a}/{e}_{n}" for a, e, n in map(run_of, WEANED)])
+def test_enjoy_plays_a_weaned_v0_walker_at_its_recorded_aid(run_dir):
+    _, env_id, _ = run_of(run_dir)
+    kp = yaml.safe_load((run_dir / env_id / "config.yml").read_text())["env_kwargs"]["assist_kp"]
+    stdout, distance, _ = _enjoy(run_dir)
+    assert f"(aid kp {kp:g})" in stdout  # the aid it was weaned to, named
+    assert distance > 5.0

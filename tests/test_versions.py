@@ -81,10 +81,25 @@ def test_same_seed_and_actions_are_bit_identical_after_another_episode(env_id, c
 
 
 def test_v1_position_motors_are_capped_at_the_torque_limits_with_or_without_the_aid():
-    for aid in (False, True):
-        env = gym.make("HumanoidWalk-v1", balance_assist=aid).unwrapped
-        np.testing.assert_array_equal(env.body._forces, env.body.torque_limits)
+    """The effective cap, by its effect: the same saturating actions move the joints alike on every stepping
+    path, one call per control step (no aid, ``physics_rate_contacts=False``) or one per physics step (the
+    default, or the aid, here of zero gains). The nominal force list was the same on all paths while the
+    one-call path applied frame_skip times it."""
+    zero_aid = dict(balance_assist=True, assist_kp=0.0, assist_kd=0.0, assist_kp_yaw=0.0, assist_kd_yaw=0.0)
+
+    def joint_angles(**kwargs) -> np.ndarray:
+        env = gym.make("HumanoidWalk-v1", **kwargs)
+        env.reset(seed=3)
+        rows = []
+        for k in range(12):
+            env.step(np.where((np.arange(17) + k // 3) % 2 == 0, 1.0, -1.0).astype(np.float32))  # saturating
+            rows.append(env.unwrapped.joint_positions())
         env.close()
+        return np.array(rows)
+
+    physics_rate = joint_angles()
+    np.testing.assert_array_equal(joint_angles(physics_rate_contacts=False), physics_rate)
+    np.testing.assert_array_equal(joint_angles(physics_rate_contacts=False, **zero_aid), physics_rate)
 
 
 def test_v1_passes_both_checkers_in_pd_control():
