@@ -35,8 +35,8 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=3, help="episodes per run, resets seed 100, 101, ...")
     args = parser.parse_args()
     print("| env | agent | runs x episodes | distance (m) | speed (m/s) | falls / min | full episodes | "
-          "duty factor L / R | flight |")  # fmt: skip
-    print("|---|---|---|---|---|---|---|---|---|")
+          "duty factor L / R | flight | per episode (m, F: fell) |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for env_id in args.envs:
         for algo in args.algos:
             results = [
@@ -54,7 +54,8 @@ def main() -> None:
                 f"| {env_id} | {algo} | {len(args.runs)} x {args.episodes} | {distance.mean():.1f} "
                 f"(min {distance.min():.1f}) | {distance.sum() / seconds:.2f} | {falls / (seconds / 60):.1f} | "
                 f"{full} / {len(results)} | {mean_of(gaits, 'duty_factor_left'):.2f} / "
-                f"{mean_of(gaits, 'duty_factor_right'):.2f} | {mean_of(gaits, 'flight'):.3f} |",
+                f"{mean_of(gaits, 'duty_factor_right'):.2f} | {mean_of(gaits, 'flight'):.3f} | "
+                f"{', '.join(f'{r.distance:.1f}' + (' F' if r.fell else '') for r in results)} |",
                 flush=True,
             )
 

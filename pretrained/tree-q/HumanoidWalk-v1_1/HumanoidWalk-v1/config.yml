@@ -5,7 +5,11 @@ n_timesteps: 3000.0
 env_wrapper:
 - baselines.gait_commands.wrap_gait_commands:
     controller: balanced
+    commands: sustainable
     decision_interval: 10
+    reward:
+      target_speed: 1.5
+      fall_penalty: 100.0
 env_kwargs:
   balance_assist: false
   control: pd
@@ -29,15 +33,17 @@ env_kwargs:
     abdomen: 40.0
     shoulder: 10.0
     elbow: 6.0
-  healthy_reward: 1.0
 n_envs: 1
-learning_rate: 0.1
 gamma: 0.9
-n_step: 4
 exploration_initial_eps: 0.3
 exploration_final_eps: 0.02
 exploration_fraction: 0.5
-min_samples_split: 20
-min_samples_leaf: 5
 max_leaves: 50
-inherit_q: true
+n_step: 4
+split_prior: 0.0
+replay_size: 0
+q_init:
+- 0.0
+- -30.0
+- -30.0
+- -30.0
