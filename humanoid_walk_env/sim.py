@@ -58,9 +58,16 @@ class Simulation:
         """Simulated seconds per control step."""
         return self.frame_skip / self.physics_hz
 
-    def add_ground(self, friction: float) -> int:
-        """Load a flat plane with the given lateral friction coefficient and return its body id."""
-        self.ground_id = self.client.loadURDF("plane.urdf", useFixedBase=True)
+    def add_ground(self, friction: float, orientation: tuple[float, float, float, float] | None = None) -> int:
+        """Load a plane through the origin with the given lateral friction coefficient and return its body id.
+
+        :param friction: the plane's lateral friction coefficient
+        :param orientation: the plane's quaternion (x, y, z, w); None: level
+        """
+        if orientation is None:
+            self.ground_id = self.client.loadURDF("plane.urdf", useFixedBase=True)
+        else:
+            self.ground_id = self.client.loadURDF("plane.urdf", baseOrientation=orientation, useFixedBase=True)
         self.client.changeDynamics(self.ground_id, -1, lateralFriction=float(friction))
         return self.ground_id
 

@@ -16,6 +16,7 @@ from humanoid_walk_env.balance_assist import BalanceAssist
 from humanoid_walk_env.body import BodyState, Humanoid, euler_from_quaternion
 from humanoid_walk_env.foot_contacts import FootContactCounter
 from humanoid_walk_env.pd_servos import DEFAULT_KP, joint_gains
+from humanoid_walk_env.perturbations import PerturbationOptions, WorldPerturbations
 from humanoid_walk_env.replay import MAX_REPLAY_STEPS, EpisodeRecord, pickled_state
 from humanoid_walk_env.sim import Simulation
 from humanoid_walk_env.substeps import AssistHook, ContactHook, SubstepLoop
@@ -167,6 +168,15 @@ class HumanoidWalkEnv(gym.Env):
     | render_mode | None | "rgb_array" (headless, TinyRenderer) or "human" (PyBullet's GUI) |
     | width, height | 320, 240 | size of rgb_array frames |
     | substep_hooks | () | extra hooks around every physics step, after the aid and the contacts (``substeps.py``) |
+    | pushes | () | ``[[time_s, fx, fy, fz, duration_s], ...]``: world-frame N at the whole body's centre of mass |
+    | ground_slope | 0.0 | degrees; the plane tilted so that +x is uphill for positive values |
+    | friction_schedule | () | ``[[time_s, friction], ...]``: the ground's friction from that time on (unannounced) |
+
+    The last three are the robustness lab's perturbations (``perturbations/``, ``docs/robustness.md``): substep
+    hooks after the env's own, and their defaults change nothing, so they need no new version. On a slope
+    ``x_position`` stays horizontal and ``torso_z`` (observation, ``info``, healthy range) is the torso's height
+    above the ground under it. ``info["push_force"]`` is the mean push force over the step's physics steps (N,
+    world frame, zeros without a push).
 
     ``env.set_assist(kp, kd)`` changes the aid between episodes (a curriculum lowers it this way;
     ``docs/balance_aid.md``).
@@ -227,6 +237,9 @@ class HumanoidWalkEnv(gym.Env):
         width: int = 320,
         height: int = 240,
         substep_hooks: Sequence[Any] = (),
+        pushes: Sequence[Sequence[float]] = (),
+        ground_slope: float = 0.0,
+        friction_schedule: Sequence[Sequence[float]] = (),
     ) -> None:
         # Every constructor argument, first thing (so arguments added later are kept too): a pickled
         # or deep-copied env is rebuilt from them, then its world is restored (``__setstate__``).
@@ -237,6 +250,7 @@ class HumanoidWalkEnv(gym.Env):
             ctrl_cost_weight, healthy_reward, healthy_z_range, reset_noise_scale, render_mode, width, height,
         )  # fmt: skip
         extra_hooks = check_hooks(substep_hooks)
+        perturbations = PerturbationOptions(pushes, ground_slope, friction_schedule)
         self.model = model
         self.control = control
         self.ground_friction = float(ground_friction)
@@ -251,7 +265,7 @@ class HumanoidWalkEnv(gym.Env):
         self.render_mode = render_mode
         self.width, self.height = int(width), int(height)
         # 2. Parts built: the world, the body, the actuator, what runs at the physics rate.
-        self._build_world(int(frame_skip), float(physics_hz), foot_friction, extra_hooks)
+        self._build_world(int(frame_skip), float(physics_hz), foot_friction, extra_hooks, perturbations)
         self._build_actuator(pd_kp, pd_kd)
         self._build_substeps((assist_kp, assist_kd, assist_kp_yaw, assist_kd_yaw), extra_hooks)
         # 3. Spaces declared.
@@ -259,15 +273,25 @@ class HumanoidWalkEnv(gym.Env):
         # 4. The start pose, kept as a physics snapshot that every reset restores.
         self._take_start_snapshot()
 
-    def _build_world(self, frame_skip: int, physics_hz: float, foot_friction: float, extra_hooks: list) -> None:
+    def _build_world(
+        self, frame_skip: int, physics_hz: float, foot_friction: float, extra_hooks: list,
+        perturbations: PerturbationOptions,
+    ) -> None:  # fmt: skip
         # Whatever runs at the physics rate (the aid, the contact counter, the pd servos, a hook) needs one
         # physics step per stepSimulation call; otherwise v0's stepping: one call per control step.
         self._one_call = not (
             self.balance_assist or self.physics_rate_contacts or ACTUATORS[self.control].needs_substeps or extra_hooks
+            or perturbations.needs_substeps
         )
         gui = self.render_mode == "human"
         self._sim = Simulation(physics_hz, frame_skip, manual_substeps=not self._one_call, gui=gui)
-        self.body = Humanoid(self._sim.client, self.model, self._sim.add_ground(self.ground_friction), foot_friction)
+        ground = self._sim.add_ground(self.ground_friction, perturbations.ground_orientation)
+        self.body = Humanoid(self._sim.client, self.model, ground, foot_friction)
+        #: The robustness lab's pushes, slope and friction changes (``perturbations/``); inert by default.
+        self.ground_slope = perturbations.ground_slope
+        self._perturbations = WorldPerturbations(
+            perturbations, self._sim.client, self.body, ground, self.ground_friction, physics_hz
+        )
         self.dt = self._sim.dt
         #: Seconds per physics step.
         self.physics_dt = 1.0 / physics_hz
@@ -314,7 +338,8 @@ class HumanoidWalkEnv(gym.Env):
             self._sim.client, self.body.body_id, self._sim.ground_id, feet, self.physics_dt, sample_steps
         )
         hooks.append(ContactHook(self._contacts))
-        hooks.extend(extra_hooks)  # the caller's (pushes, schedules), after the env's own
+        hooks.extend(self._perturbations.hooks)  # pushes, friction changes (the options'; none by default)
+        hooks.extend(extra_hooks)  # the caller's, after the env's own
         self._substeps = SubstepLoop(self._sim, self._actuator, hooks)
 
     def _declare_spaces(self) -> None:
@@ -345,6 +370,7 @@ class HumanoidWalkEnv(gym.Env):
         self._ctrl_cost = 0.0
         self._assist_torque: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self._assist_power = self._assist_positive_power = 0.0
+        self._push_force: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     # ------------------------------------------------------------------ the balance aid
     @property
@@ -400,7 +426,7 @@ class HumanoidWalkEnv(gym.Env):
     @property
     def is_healthy(self) -> bool:
         low, high = self._healthy_z_range
-        return low < self._state.position[2] < high
+        return low < self._perturbations.height(self._state.position) < high
 
     @property
     def healthy_reward(self) -> float:
@@ -434,6 +460,7 @@ class HumanoidWalkEnv(gym.Env):
         self._ctrl_cost = 0.0
         self._assist_torque = (0.0, 0.0, 0.0)
         self._assist_power = self._assist_positive_power = 0.0
+        self._push_force = (0.0, 0.0, 0.0)
         if self.render_mode == "human":
             self.render()
         return self._obs.copy(), self._info(physics_error=False)
@@ -446,6 +473,7 @@ class HumanoidWalkEnv(gym.Env):
         self._substeps.run(self)
         if self._assist is not None:
             self._assist_torque, self._assist_power, self._assist_positive_power = self._assist.pop_means()
+        self._push_force = self._perturbations.push_force()
         state = self.body.read(self._contacts.pressing)  # the counter read the last physics step's contacts
         obs = self._observation(state)
 
@@ -518,7 +546,7 @@ class HumanoidWalkEnv(gym.Env):
     def _observation(self, s: BodyState) -> np.ndarray:
         n = self.body.n_joints
         out = np.empty(len(self.observation_names), dtype=np.float32)
-        out[0] = s.position[2]
+        out[0] = self._perturbations.height(s.position)
         out[1:4] = euler_from_quaternion(s.orientation)
         out[4:7] = s.linear_velocity
         out[7:10] = s.angular_velocity
@@ -533,7 +561,7 @@ class HumanoidWalkEnv(gym.Env):
             "x_position": s.position[0],
             "y_position": s.position[1],
             "x_velocity": self._x_velocity,
-            "torso_z": s.position[2],
+            "torso_z": self._perturbations.height(s.position),
             "forward_reward": self.forward_reward,
             "ctrl_cost": self._ctrl_cost,
             "healthy_reward": self.healthy_reward,
@@ -545,13 +573,15 @@ class HumanoidWalkEnv(gym.Env):
             "assist_power": self._assist_power,
             "assist_positive_power": self._assist_positive_power,
             "assist_kp": self.assist_kp,
+            "push_force": self._push_force,
             "physics_error": physics_error,
         }
 
 
 #: What belongs to the env's own PyBullet client and is built anew when a pickled env is restored.
 _REBUILT_ON_UNPICKLE = frozenset(
-    {"_sim", "body", "_actuator", "_contacts", "_substeps", "_snapshot", "_init_kwargs", "_assist"}
+    {"_sim", "body", "_actuator", "_contacts", "_substeps", "_snapshot", "_init_kwargs", "_assist",
+     "_perturbations"}
 )
 
 

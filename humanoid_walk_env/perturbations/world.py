@@ -4,7 +4,6 @@ measured from the sloped ground. With every option at its default nothing is bui
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from typing import Any
 
 from pybullet_utils.bullet_client import BulletClient
@@ -69,32 +68,8 @@ class WorldPerturbations:
             self.friction = FrictionScheduleHook(
                 client, ground_id, ground_friction, options.friction_schedule, physics_hz
             )
-        #: The substep hooks, in the order they run.
+        #: The substep hooks, in the order they run (the env's substep loop resets them and calls them).
         self.hooks = [h for h in (self.pushes, self.friction) if h is not None]
-        self._physics_step = 0
-
-    def chain(self, env: Any, before_substep: Callable[[], None] | None) -> Callable[[], None] | None:
-        """``before_substep`` followed by every hook's, with the physics step since the reset counted here
-        (``before_substep`` itself when there is no hook)."""
-        if not self.hooks:
-            return before_substep
-        hooks = [h.before_substep for h in self.hooks]
-
-        def run_all() -> None:
-            if before_substep is not None:
-                before_substep()
-            k = self._physics_step
-            for hook in hooks:
-                hook(env, k)
-            self._physics_step = k + 1
-
-        return run_all
-
-    def reset(self, env: Any) -> None:
-        """A new episode (after the world is restored and the body placed)."""
-        self._physics_step = 0
-        for hook in self.hooks:
-            hook.reset(env)
 
     def push_force(self) -> tuple[float, float, float]:
         """The mean push force over the control step just taken (N, world frame); zeros without pushes."""
