@@ -19,6 +19,7 @@ from humanoid_walk_cli.envs import COMPARE_ENV_IDS, ENV_IDS, VEC_ENVS
 from humanoid_walk_cli.ladder_cmd import add_ladder_parser, run_ladder_command
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
 from humanoid_walk_cli.records import aid_words, env_aid_words
+from humanoid_walk_cli.robustness.cmd import add_robustness_parser, run_robustness_command
 from humanoid_walk_cli.tune.command import add_tune_parser, run_tune
 
 
@@ -39,7 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="humanoid-walk",
         description="Train, watch and compare the humanoid walkers of the paper and their baselines.",
     )
-    sub = parser.add_subparsers(dest="command", required=True, metavar="{train,enjoy,compare,tune,ladder}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="{train,enjoy,compare,tune,ladder,robustness}")
 
     train = sub.add_parser("train", help="train one agent; logs/<algo>/<env>_<id>/ as rl-zoo3 lays it out")
     train.add_argument("--algo", required=True, help=f"one of: {', '.join(ALGOS)}")
@@ -148,6 +149,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_queue_arguments(comp)  # --storage/--study-name: the runs shared through an Optuna study
     add_tune_parser(sub)
     add_ladder_parser(sub)
+    add_robustness_parser(sub)
     return parser
 
 
@@ -333,6 +335,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return run_tune(args)
         if args.command == "ladder":
             return run_ladder_command(args)
+        if args.command == "robustness":
+            return run_robustness_command(args, argv)
         return _compare(args, argv)
     except UsageError as error:
         subparser.error(str(error))  # prints usage and the one-line message, exits with code 2

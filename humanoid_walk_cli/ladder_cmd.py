@@ -6,7 +6,8 @@ from __future__ import annotations
 import argparse
 import json
 import pathlib
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 from humanoid_walk_cli.algos import ALGOS, get_algo
@@ -40,6 +41,52 @@ def add_ladder_parser(sub: Any) -> None:
     )
 
 
+@dataclass
+class AgentSource:
+    """How to rebuild one agent and the envs it acts in (``ladder`` and ``robustness`` share it).
+
+    :param env_kwargs: the env's keyword arguments (the run's, then the overrides)
+    :param env_wrapper: the rl-zoo3 ``env_wrapper`` entry the agent acts through
+    :param build: makes the agent for an env (a VecEnv or a wrapped gymnasium env)
+    :param learner: True for a saved learner (``build`` loads its zip), False for a fixed policy
+    """
+
+    env_kwargs: dict[str, Any]
+    env_wrapper: Any
+    build: Callable[[Any], Any]
+    learner: bool
+
+
+def agent_source(
+    algo: str, env_id: str, folder: str, exp_id: int, overrides: Mapping[str, Any], seed: int = 0,
+    balance_assist: bool | None = True,
+) -> AgentSource:  # fmt: skip
+    """Where an agent comes from: a learner's run folder (``train``'s), or a fixed policy's settings.
+
+    :param algo: the algo name
+    :param env_id: the env id
+    :param folder: ``train``'s log folder (learners)
+    :param exp_id: the run number, 0 for the latest
+    :param overrides: env kwargs over the run's
+    :param seed: seed of a fixed policy that draws random numbers
+    :param balance_assist: the aid forced on or off; None: as the run and the overrides say
+    """
+    from humanoid_walk_cli.enjoy import find_run, load_agent, read_config
+    from humanoid_walk_cli.train import TrainConfig, prepare
+
+    spec = get_algo(algo)
+    aid = {} if balance_assist is None else {"balance_assist": balance_assist}
+    if spec.learner:
+        run_dir = find_run(folder, algo, env_id, exp_id)
+        config = read_config(run_dir, env_id)
+        env_kwargs = {**(config.get("env_kwargs") or {}), **overrides, **aid}
+        load = lambda env: load_agent(spec, run_dir, env_id, config, env)  # noqa: E731
+        return AgentSource(env_kwargs, config.get("env_wrapper"), load, True)
+    run = prepare(TrainConfig(algo=algo, env_id=env_id, env_kwargs=dict(overrides)))
+    build = lambda env: spec.build(env, run.settings, seed, None)  # noqa: E731
+    return AgentSource({**run.env_kwargs, **aid}, run.settings.env_wrapper, build, False)
+
+
 def agent_and_env(
     algo: str, env_id: str, folder: str, exp_id: int, overrides: Mapping[str, Any], seed: int = 0
 ) -> tuple[Any, Any, Any]:
@@ -53,20 +100,10 @@ def agent_and_env(
     :param overrides: env kwargs over the run's
     :param seed: seed of a fixed policy that draws random numbers
     """
-    from humanoid_walk_cli.enjoy import find_run, load_agent, read_config
-    from humanoid_walk_cli.train import TrainConfig, prepare
-
-    spec = get_algo(algo)
-    if spec.learner:
-        run_dir = find_run(folder, algo, env_id, exp_id)
-        config = read_config(run_dir, env_id)
-        env_kwargs = {**(config.get("env_kwargs") or {}), **overrides, "balance_assist": True}
-        venv = make_vec_env(env_id, env_kwargs, config.get("env_wrapper"), n_envs=1)
-        agent = load_agent(spec, run_dir, env_id, config, venv)
-        return agent, venv, agent.set_env
-    run = prepare(TrainConfig(algo=algo, env_id=env_id, env_kwargs=dict(overrides)))
-    venv = make_vec_env(env_id, {**run.env_kwargs, "balance_assist": True}, run.settings.env_wrapper, n_envs=1)
-    return spec.build(venv, run.settings, seed, None), venv, None
+    source = agent_source(algo, env_id, folder, exp_id, overrides, seed, balance_assist=True)
+    venv = make_vec_env(env_id, source.env_kwargs, source.env_wrapper, n_envs=1)
+    agent = source.build(venv)
+    return agent, venv, agent.set_env if source.learner else None
 
 
 def ladders_of(
