@@ -136,6 +136,13 @@ def build_parser() -> argparse.ArgumentParser:
         "1500 400 0; 'none': no ladder)",
     )
     comp.add_argument(
+        "--robustness",
+        default=None,
+        choices=("tiny", "quick", "full"),
+        help="after training, every agent's first seed through the robustness protocol of this preset, no aid "
+        "unless --env-kwargs says assist:true (robustness.md/.csv/.png in the output folder; docs/robustness.md)",
+    )
+    comp.add_argument(
         "--quick",
         action="store_true",
         help="preset: 2 seeds x 2000 control steps, 2 s intervals (a few minutes on 2 cores)",
@@ -287,7 +294,29 @@ def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
         )
     if code == 0 and args.demo:
         _demo_gif(config)
+    if code == 0 and args.robustness is not None:
+        _compare_robustness(config, args.robustness)
     return code
+
+
+def _compare_robustness(config: Any, preset: str) -> None:
+    """The robustness protocol over the comparison's first seed of every agent (run 1 of its log folder)."""
+    import pathlib
+
+    from humanoid_walk_cli.envs import normalise_env_kwargs
+    from humanoid_walk_cli.robustness.cmd import robustness_of, write_robustness_outputs
+    from humanoid_walk_cli.robustness.protocol import PRESETS
+
+    overrides = normalise_env_kwargs(config.env_kwargs)
+    results = []
+    for env_id in config.envs:
+        algos = [a for a in config.algos if ALGOS[a].supports(env_id)]
+        folder = str(pathlib.Path(config.out) / "logs")
+        results += robustness_of(algos, env_id, PRESETS[preset], folder, 1, overrides, config.jobs)
+    aid = "aided" if overrides.get("balance_assist") else "no aid"
+    header = f"Command: `{config.command}` (the robustness of each agent's first seed, after training)"
+    written = write_robustness_outputs(results, PRESETS[preset], pathlib.Path(config.out), header, aid)
+    print(f"compare: wrote {', '.join(str(p) for p in written)}")
 
 
 def _ladder_levels(given: list[str] | None, default: Sequence[float]) -> list[float]:

@@ -74,3 +74,17 @@ def test_the_command_gives_a_one_line_error_for_an_agent_that_cannot_act_there(t
     assert result.returncode == 2
     errors = [line for line in result.stderr.splitlines() if "error" in line]
     assert len(errors) == 1 and "balanced-gait acts only in" in errors[0]
+
+
+def test_compare_runs_the_protocol_after_training(tmp_path):
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    result = subprocess.run(
+        [CLI, "compare", "--envs", "HumanoidWalk-v1", "--algos", "balanced-gait", "--seeds", "1", "-n", "300",
+         "--eval-steps", "100", "--ladder-levels", "none", "--robustness", "tiny", "-j", "1", "-o", "cmp",
+         "--env-kwargs", "balance_assist:false"],
+        cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    rows = list(csv.DictReader((tmp_path / "cmp" / "robustness.csv").open()))
+    assert sorted(r["test"] for r in rows) == ["friction", "ice", "nominal", "push", "slope"]
+    assert "(no aid)" in (tmp_path / "cmp" / "robustness.md").read_text()
