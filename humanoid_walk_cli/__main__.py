@@ -217,7 +217,8 @@ def _train(args: argparse.Namespace) -> int:
         e = summary.evaluation
         print(
             f"train: evaluation ({aid_words(e.get('assist_kp', math.nan))}) {e['forward_velocity']:.2f} m/s, "
-            f"{e['mean_distance']:.1f} m per episode, {e['falls_per_min']:.1f} falls/min"
+            f"{e['mean_distance']:.1f} m per episode ({e.get('mean_distance_before_fall', math.nan):.1f} m before "
+            f"the fall), {e['falls_per_min']:.1f} falls/min"
         )
     print(f"train: saved {summary.model_path or run.run_dir}")
     return 0

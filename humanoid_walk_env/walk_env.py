@@ -111,10 +111,14 @@ class HumanoidWalkEnv(gym.Env):
     they are in ``info``.
 
     ## Rewards
-    ``reward = forward_reward - ctrl_cost + healthy_reward`` where
+    ``reward = forward_reward - ctrl_cost + healthy_reward - fall_penalty`` where
     - *forward_reward*: ``forward_reward_weight * dx / dt``, the torso's forward velocity along +x (m/s);
     - *ctrl_cost*: ``ctrl_cost_weight * sum(action ** 2)`` (0 by default);
-    - *healthy_reward*: ``healthy_reward`` for every step with the torso inside ``healthy_z_range`` (0 by default).
+    - *healthy_reward*: ``healthy_reward`` for every step with the torso inside ``healthy_z_range`` (0 by default);
+    - *fall_penalty*: ``fall_penalty`` once, on the step the torso leaves ``healthy_z_range`` (a fall; 0 by
+      default). With the defaults the reward pays for falling forward (a final lunge earns its dx/dt and
+      costs nothing): a fall penalty larger than a lunge's gain (about 1 m of forward reward per second of
+      falling: ~60) makes falling cost. ``docs/environment.md`` says what a v2 would set.
 
     ``info`` of every step and reset holds each term beside ``x_position``, ``y_position``,
     ``x_velocity``, ``torso_z``, ``left_foot_contact``, ``right_foot_contact``, ``mechanical_power``
@@ -164,6 +168,7 @@ class HumanoidWalkEnv(gym.Env):
     | healthy_reward | 0.0 | reward per step while healthy |
     | healthy_z_range | (0.8, 2.0) | torso heights that count as standing (m) |
     | terminate_when_unhealthy | True | end the episode when the humanoid falls |
+    | fall_penalty | 0.0 | subtracted from the reward on the step the torso leaves healthy_z_range, >= 0 |
     | reset_noise_scale | 0.01 | scale of the noise on the initial joint state |
     | render_mode | None | "rgb_array" (headless, TinyRenderer) or "human" (PyBullet's GUI) |
     | width, height | 320, 240 | size of rgb_array frames |
@@ -232,6 +237,7 @@ class HumanoidWalkEnv(gym.Env):
         healthy_reward: float = 0.0,
         healthy_z_range: tuple[float, float] = (0.8, 2.0),
         terminate_when_unhealthy: bool = True,
+        fall_penalty: float = 0.0,
         reset_noise_scale: float = 0.01,
         render_mode: str | None = None,
         width: int = 320,
@@ -251,6 +257,10 @@ class HumanoidWalkEnv(gym.Env):
         )  # fmt: skip
         extra_hooks = check_hooks(substep_hooks)
         perturbations = PerturbationOptions(pushes, ground_slope, friction_schedule)
+        if not is_real(fall_penalty) or not math.isfinite(fall_penalty) or fall_penalty < 0:
+            raise ValueError(f"fall_penalty must be a finite number >= 0, got {fall_penalty!r}")
+        self._fall_penalty = float(fall_penalty)
+        self._fall_cost = 0.0  # the penalty paid on the last step (0 unless it fell there)
         self.model = model
         self.control = control
         self.ground_friction = float(ground_friction)
@@ -458,6 +468,7 @@ class HumanoidWalkEnv(gym.Env):
         self._obs = self._observation(self._state)
         self._x_velocity = 0.0
         self._ctrl_cost = 0.0
+        self._fall_cost = 0.0
         self._assist_torque = (0.0, 0.0, 0.0)
         self._assist_power = self._assist_positive_power = 0.0
         self._push_force = (0.0, 0.0, 0.0)
@@ -482,11 +493,15 @@ class HumanoidWalkEnv(gym.Env):
             info = self._info(physics_error=True)
             return self._obs.copy(), 0.0, True, False, info
 
+        was_healthy = self.is_healthy  # before this step (a fall is the step that leaves the healthy range)
         self._state = state
         self._x_velocity = (state.position[0] - x_before) / self.dt
         self._ctrl_cost = self.control_cost(action) if self._ctrl_cost_weight else 0.0
         self._obs = obs
         reward = self.forward_reward - self._ctrl_cost + self.healthy_reward
+        self._fall_cost = self._fall_penalty if (self._fall_penalty and was_healthy and not self.is_healthy) else 0.0
+        if self._fall_cost:
+            reward -= self._fall_cost
         terminated = self._terminate_when_unhealthy and not self.is_healthy
         if self.render_mode == "human":
             self.render()
@@ -565,6 +580,7 @@ class HumanoidWalkEnv(gym.Env):
             "forward_reward": self.forward_reward,
             "ctrl_cost": self._ctrl_cost,
             "healthy_reward": self.healthy_reward,
+            "fall_penalty": self._fall_cost,
             "left_foot_contact": s.left_contact,
             "right_foot_contact": s.right_contact,
             "mechanical_power": float(np.abs(self._actuator.applied_torques(s) * s.joint_velocities).sum()),

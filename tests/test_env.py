@@ -157,6 +157,36 @@ def test_balance_aid_keeps_the_passive_body_standing_for_an_episode():
     env.close()
 
 
+@pytest.mark.parametrize("env_id", ["HumanoidWalk-v0", "HumanoidWalk-v1"])
+def test_a_fall_penalty_is_paid_once_on_the_fall_and_its_default_changes_nothing(env_id):
+    """Random actions, no aid: the body falls within a second. With fall_penalty=100 the falling step's
+    reward is 100 lower and nothing else moves; the default (0) gives the rewards as before, bit for bit."""
+
+    def episode(**kwargs):
+        env = gym.make(env_id, **kwargs)
+        env.reset(seed=0)
+        rng = np.random.default_rng(0)
+        rows = []
+        while True:
+            obs, reward, terminated, truncated, info = env.step(rng.uniform(-1, 1, env.action_space.shape))
+            rows.append((obs, reward, info["fall_penalty"]))
+            if terminated or truncated:
+                break
+        env.close()
+        return rows, terminated
+
+    plain, fell = episode()
+    penalised, _ = episode(fall_penalty=100.0)
+    assert fell and len(plain) == len(penalised)
+    for (o1, r1, p1), (o2, r2, p2) in zip(plain[:-1], penalised[:-1]):
+        np.testing.assert_array_equal(o1, o2)
+        assert r1 == r2 and p1 == p2 == 0.0
+    assert penalised[-1][2] == 100.0 and plain[-1][2] == 0.0
+    assert penalised[-1][1] == pytest.approx(plain[-1][1] - 100.0)
+    with pytest.raises(ValueError, match="fall_penalty"):
+        gym.make(env_id, fall_penalty=-1.0)
+
+
 def test_info_carries_every_reward_term_and_reward_is_their_sum():
     env = HumanoidWalkEnv(ctrl_cost_weight=0.1, healthy_reward=2.0)
     _, info = env.reset(seed=0)

@@ -147,3 +147,41 @@ def test_callback_logs_an_sb3_learner_under_the_same_keys(tmp_path):
     assert [e.step for e in scalars[KEY_FORWARD_VELOCITY]] == [30, 60, 90, 120]
     assert [e.step for e in scalars[KEY_EPISODE_LENGTH]] == [50, 100]
     assert KEY_DISTANCE in scalars and KEY_FALLS_PER_MIN in scalars
+
+
+def test_distance_before_the_fall_leaves_out_the_last_second():
+    """dx/dt pays for a final lunge: beside the raw distance, the distance 1 s before a fall's end. Scripted:
+    20 steps of +0.1 m (dt 0.1 s), then a 10-step lunge of +0.5 m each: raw 7.0 m, 1 s before the end 2.0 m."""
+    metrics = WalkingMetrics(dt=DT, total_mass=MASS, fall_seconds=1.0)
+    reset = [{"x_position": 0.0}]
+    metrics.start(reset)
+    x = 0.0
+    for k in range(30):
+        x += 0.1 if k < 20 else 0.5
+        metrics.update([{"x_position": x, "x_velocity": 1.0, "mechanical_power": 1.0}], [k == 29], reset)
+    # A time-limited episode keeps its whole distance; one that falls within its first second has none.
+    for k in range(5):
+        metrics.update([{"x_position": 0.2 * (k + 1), "TimeLimit.truncated": k == 4}], [k == 4], reset)
+    for k in range(5):
+        metrics.update([{"x_position": 0.3 * (k + 1)}], [k == 4], reset)
+    fell, timed_out, short = metrics.episodes
+    assert fell.fell and fell.distance == pytest.approx(7.0) and fell.distance_before_fall == pytest.approx(2.0)
+    assert not timed_out.fell and timed_out.distance_before_fall == timed_out.distance == pytest.approx(1.0)
+    assert short.fell and short.distance_before_fall == 0.0
+    assert metrics.summary().mean_distance_before_fall == pytest.approx(1.0)
+
+
+def test_falling_forward_shows_as_distance_the_gait_did_not_walk():
+    """BalancedGait commanded at 1.6 m/s (a known fall, no aid) walks about 2 s and falls forward: about
+    1.25 m per episode, of which the last second's lunge is about 1 m."""
+    from baselines import BalancedGait
+
+    env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())
+    gait = BalancedGait(env)
+    gait.set_command({"target_speed": 1.6})
+    metrics = run_policy(gait, env, 400, seed=0)
+    falls = [e for e in metrics.episodes if e.fell]
+    assert len(falls) >= 2
+    for e in falls:
+        assert e.distance > 1.0 and 0.0 < e.distance_before_fall < 0.4 * e.distance
+    env.close()

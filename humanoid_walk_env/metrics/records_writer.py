@@ -15,6 +15,7 @@ from humanoid_walk_env.metrics.walking_metrics import (
     KEY_COST_OF_TRANSPORT,
     KEY_COST_OF_TRANSPORT_WITH_ASSIST,
     KEY_DISTANCE,
+    KEY_DISTANCE_BEFORE_FALL,
     KEY_EPISODE_LENGTH,
     KEY_FALLS_PER_MIN,
     KEY_FORWARD_VELOCITY,
@@ -56,7 +57,11 @@ def episode_scalars(record: EpisodeRecord) -> dict[str, float]:
 
     :param record: a finished episode
     """
-    return {KEY_DISTANCE: record.distance, KEY_EPISODE_LENGTH: float(record.length)}
+    return {
+        KEY_DISTANCE: record.distance,
+        KEY_DISTANCE_BEFORE_FALL: record.distance_before_fall,
+        KEY_EPISODE_LENGTH: float(record.length),
+    }
 
 
 def write_records(writer: ScalarWriter, intervals: Iterable[IntervalRecord], episodes: Iterable[EpisodeRecord]) -> None:

@@ -8,6 +8,7 @@ runner and the tests all compute the same numbers from the same code.
 from __future__ import annotations
 
 import math
+from collections import deque
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -15,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from humanoid_walk_env.metrics.assist_tally import AssistTally
-from humanoid_walk_env.metrics.gait_events import GaitEvents
+from humanoid_walk_env.metrics.gait_events import FALL_SECONDS, GaitEvents
 from humanoid_walk_env.metrics.gait_parameters import GaitParameters, gait_parameters
 
 GRAVITY = 9.81
@@ -25,6 +26,7 @@ KEY_FORWARD_VELOCITY = "walk/forward_velocity"
 KEY_FALLS_PER_MIN = "walk/falls_per_min"
 KEY_COST_OF_TRANSPORT = "walk/cost_of_transport"
 KEY_DISTANCE = "walk/distance"
+KEY_DISTANCE_BEFORE_FALL = "walk/distance_before_fall"
 KEY_EPISODE_LENGTH = "walk/episode_length"
 KEY_ASSIST_KP = "walk/assist_kp"
 KEY_ASSIST_TORQUE = "walk/assist_torque"
@@ -77,7 +79,7 @@ class EpisodeRecord:
     """One finished episode.
 
     :param control_steps: pooled control steps (all envs) when the episode ended: the x-axis
-    :param distance: torso x at the end minus torso x at the reset, metres
+    :param distance: torso x at the end minus torso x at the reset, metres (a fall's lunge included)
     :param length: control steps of the episode
     :param fell: True if it terminated (a fall), False if it was truncated (time limit)
     :param energy: mechanical energy in J
@@ -89,6 +91,9 @@ class EpisodeRecord:
     :param assist_negative_work: the aid's negative work, J (<= 0)
     :param cost_of_transport_with_assist: (energy + the aid's positive work) / (m g distance)
     :param gait: the episode's gait parameters (None: not measured)
+    :param distance_before_fall: ``distance`` without the fall: the torso's x ``fall_seconds`` (1 s) before a
+        fall's end minus its x at the reset (0 for an episode that fell within that second); ``distance``
+        when it did not fall. The default reward pays dx/dt, so a final lunge adds to ``distance``.
     """
 
     control_steps: int
@@ -104,6 +109,7 @@ class EpisodeRecord:
     assist_negative_work: float = _NAN
     cost_of_transport_with_assist: float = _NAN
     gait: GaitParameters | None = None
+    distance_before_fall: float = _NAN
 
 
 @dataclass(frozen=True)
@@ -126,6 +132,8 @@ class WalkingSummary:
     :param assist_negative_work: the aid's negative work, J (<= 0, all envs)
     :param cost_of_transport_with_assist: (energy + the aid's positive work) / (m g walked distance)
     :param gait: the gait parameters of everything so far, pooled over envs and episodes
+    :param mean_distance_before_fall: mean ``EpisodeRecord.distance_before_fall`` of the finished episodes: the
+        distance without the falls' last second (NaN if none finished)
     """
 
     sim_time: float
@@ -144,6 +152,7 @@ class WalkingSummary:
     assist_negative_work: float = _NAN
     cost_of_transport_with_assist: float = _NAN
     gait: GaitParameters | None = None
+    mean_distance_before_fall: float = _NAN
 
 
 def cost_of_transport(energy: float, total_mass: float, distance: float, min_distance: float) -> float:
@@ -180,6 +189,8 @@ class WalkingMetrics:
     :param min_cot_distance: walked distance in metres below which the cost of transport is NaN
     :param toppling_stiffness: the body's m g h in N*m (``env.unwrapped.toppling_stiffness``), the
         denominator of the aid reliance; NaN: reliance not computed
+    :param fall_seconds: seconds before a fall's end that belong to the fall (``distance_before_fall`` and the
+        gait lab leave them out)
     """
 
     def __init__(
@@ -191,6 +202,7 @@ class WalkingMetrics:
         count_fall_resets: bool = True,
         min_cot_distance: float = 0.1,
         toppling_stiffness: float = _NAN,
+        fall_seconds: float = FALL_SECONDS,
     ) -> None:
         if not dt > 0:
             raise ValueError(f"dt must be > 0 seconds, got {dt}")
@@ -202,6 +214,8 @@ class WalkingMetrics:
             raise ValueError(f"interval_seconds must be > 0, got {interval_seconds}")
         if min_cot_distance < 0:
             raise ValueError(f"min_cot_distance must be >= 0 metres, got {min_cot_distance}")
+        if not fall_seconds >= 0:
+            raise ValueError(f"fall_seconds must be >= 0 seconds, got {fall_seconds}")
         self.dt = float(dt)
         self.total_mass = float(total_mass)
         self.n_envs = int(n_envs)
@@ -221,8 +235,12 @@ class WalkingMetrics:
         self._episode_energy = np.zeros(self.n_envs)
         self._owed_fall_x = np.full(self.n_envs, np.nan)
         self._episode_assist = [AssistTally() for _ in range(self.n_envs)]
+        # Per env, (control steps into the episode, torso x) of its latest steps: where it was a second
+        # before a fall. At most one entry per control step, so fall_steps + 1 of them always reach back.
+        self.fall_steps = round(fall_seconds / self.dt)
+        self._recent_x: list[deque[tuple[int, float]]] = [deque(maxlen=self.fall_steps + 1) for _ in range(self.n_envs)]
         #: The gait events (heel strikes, toe-offs, stance) behind every record's ``gait``.
-        self.gait_events = GaitEvents(self.n_envs)
+        self.gait_events = GaitEvents(self.n_envs, fall_seconds)
         self._reset_interval()
         self._total = {"steps": 0, "progress": 0.0, "walked": 0.0, "energy": 0.0, "falls": 0}
         self._total_assist = AssistTally()
@@ -250,6 +268,8 @@ class WalkingMetrics:
             self._episode_start_x[i] = x
         self._episode_steps[:] = 0
         self._episode_energy[:] = 0.0
+        for recent in self._recent_x:
+            recent.clear()
         self.gait_events.start(reset_infos)
 
     def update(
@@ -291,6 +311,7 @@ class WalkingMetrics:
             for tally in (self._iv_assist, self._episode_assist[i], self._total_assist):
                 tally.add(info, n, self.dt)
             self._x_prev[i] = x
+            self._recent_x[i].append((int(self._episode_steps[i]), x))
             self.gait_events.update(i, info)
             if bool(dones[i]):
                 new_episodes.append(self._end_episode(i, x, info, reset_infos))
@@ -313,6 +334,12 @@ class WalkingMetrics:
     ) -> EpisodeRecord:
         fell = not bool(info.get("TimeLimit.truncated", False))
         distance = float(x - self._episode_start_x[i])
+        before_fall = distance
+        if fell:
+            # The torso's x at the last step at least fall_steps before the end (the start if none was).
+            cut = int(self._episode_steps[i]) - self.fall_steps
+            kept = [xk for steps, xk in self._recent_x[i] if steps <= cut]
+            before_fall = float(kept[-1] - self._episode_start_x[i]) if kept and cut > 0 else 0.0
         energy = float(self._episode_energy[i])
         record = EpisodeRecord(
             control_steps=self.control_steps,
@@ -323,6 +350,7 @@ class WalkingMetrics:
             cost_of_transport=cost_of_transport(energy, self.total_mass, distance, self.min_cot_distance),
             **self._assist_fields(self._episode_assist[i], energy, distance),
             gait=gait_parameters(self.gait_events.end_episode(i, reset_infos, fell)),
+            distance_before_fall=before_fall,
         )
         if fell:
             self._iv_falls += 1
@@ -338,6 +366,7 @@ class WalkingMetrics:
         self._episode_steps[i] = 0
         self._episode_energy[i] = 0.0
         self._episode_assist[i] = AssistTally()
+        self._recent_x[i].clear()
         return record
 
     def _close_interval(self) -> IntervalRecord:
@@ -369,6 +398,9 @@ class WalkingMetrics:
             sim_time=seconds / self.n_envs,
             forward_velocity=self._total["progress"] / seconds if seconds > 0 else math.nan,
             mean_distance=float(np.mean(distances)) if distances else math.nan,
+            mean_distance_before_fall=float(np.mean([e.distance_before_fall for e in self.episodes]))
+            if self.episodes
+            else math.nan,
             mean_episode_length=float(np.mean(lengths)) if lengths else math.nan,
             episodes=len(self.episodes),
             falls=int(self._total["falls"]),
