@@ -18,7 +18,12 @@ add a hook.
 
 from __future__ import annotations
 
+import functools
+from types import SimpleNamespace
 from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pybullet
 
 from humanoid_walk_env.actuators import Actuator
 from humanoid_walk_env.balance_assist import BalanceAssist
@@ -81,6 +86,44 @@ class ContactHook(SubstepHook):
 
     def after_substep(self, env: HumanoidWalkEnv, k: int) -> None:
         self.counter.sample()
+
+
+class PowerHook(SubstepHook):
+    """The mechanical power ``sum |tau * omega|`` read after every physics step (``physics_rate_power=True``),
+    so that ``info["mechanical_power"]`` is its mean over the control step and energy its integral.
+
+    The default instead samples it once, at the control step's end (the last physics step's torque times the
+    joint speeds then): measured against this hook over 1,000 control steps (seeds 0, 1), the sample gives
+    0.62 of the energy for BalancedGait on v1 (pd, no aid) and 0.74 for the hand-coded gait on v0 (aid).
+
+    :param actuator: the control mode's actuator (its ``applied_torques`` turns motor torques into applied ones)
+    :param client: the body's PyBullet client
+    :param body_id: the body
+    :param joint_ids: the actuated joints, in action order
+    """
+
+    def __init__(self, actuator: Actuator, client, body_id: int, joint_ids) -> None:
+        self._applied = actuator.applied_torques
+        cid = client._client
+        self._read = functools.partial(pybullet.getJointStates, body_id, list(joint_ids), physicsClientId=cid)
+        self._sum = 0.0
+        self._steps = 0
+
+    def reset(self, env: HumanoidWalkEnv) -> None:
+        self._sum, self._steps = 0.0, 0
+
+    def after_substep(self, env: HumanoidWalkEnv, k: int) -> None:
+        states = self._read()
+        # (joint state: angle, velocity, reaction forces, motor torque)
+        tau = self._applied(SimpleNamespace(joint_torques=np.array([s[3] for s in states])))
+        self._sum += float(np.abs(tau * np.array([s[1] for s in states])).sum())
+        self._steps += 1
+
+    def pop_mean(self) -> float:
+        """The mean power over the physics steps since the last call (W; 0 before any)."""
+        mean = self._sum / self._steps if self._steps else 0.0
+        self._sum, self._steps = 0.0, 0
+        return mean
 
 
 class SubstepLoop:

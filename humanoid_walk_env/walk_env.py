@@ -19,7 +19,7 @@ from humanoid_walk_env.pd_servos import DEFAULT_KP, joint_gains
 from humanoid_walk_env.perturbations import PerturbationOptions, WorldPerturbations
 from humanoid_walk_env.replay import MAX_REPLAY_STEPS, EpisodeRecord, pickled_state
 from humanoid_walk_env.sim import Simulation
-from humanoid_walk_env.substeps import AssistHook, ContactHook, SubstepLoop
+from humanoid_walk_env.substeps import AssistHook, ContactHook, PowerHook, SubstepLoop
 
 GRAVITY = 9.81  # m/s^2, as Simulation sets it
 
@@ -122,7 +122,9 @@ class HumanoidWalkEnv(gym.Env):
 
     ``info`` of every step and reset holds each term beside ``x_position``, ``y_position``,
     ``x_velocity``, ``torso_z``, ``left_foot_contact``, ``right_foot_contact``, ``mechanical_power``
-    (sum over joints of ``|tau * omega|`` at the end of the step, W) and ``physics_error``; and the
+    (sum over joints of ``|tau * omega|``, W: by default one sample at the step's end, the last physics step's
+    torques times the joint speeds then, which undercounts the energy, 0.62-0.74 of it on the measured gaits;
+    with ``physics_rate_power=True`` its mean over the physics steps) and ``physics_error``; and the
     balance aid's account (zeros without the aid): ``assist_torque`` (its torque on the torso, world
     frame x, y, z, mean over the step's physics steps, N m), ``assist_power`` (mean of ``tau . omega``
     over those steps, W; negative when it brakes), ``assist_positive_power`` (the mean of its positive
@@ -159,6 +161,7 @@ class HumanoidWalkEnv(gym.Env):
     | physics_hz | 240 | physics steps per second |
     | balance_assist | False | apply the torso's balance aid (``balance_assist.py``) |
     | physics_rate_contacts | True | count foot contacts after every physics step (False: once per control step) |
+    | physics_rate_power | False | ``mechanical_power`` averaged over the physics steps (False: sampled at the end) |
     | assist_kp, assist_kd | 1500, 150 | the aid's roll/pitch stiffness and damping |
     | assist_kp_yaw, assist_kd_yaw | 300, 30 | the aid's yaw stiffness and damping (``set_assist`` scales them) |
     | pd_kp | None | pd servo stiffness, N m/rad: a number, one per joint or ``{name part: gain}`` (None: DEFAULT_KP) |
@@ -226,6 +229,7 @@ class HumanoidWalkEnv(gym.Env):
         physics_hz: float = 240.0,
         balance_assist: bool = False,
         physics_rate_contacts: bool = True,
+        physics_rate_power: bool = False,
         assist_kp: float = 1500.0,
         assist_kd: float = 150.0,
         assist_kp_yaw: float = 300.0,
@@ -261,11 +265,13 @@ class HumanoidWalkEnv(gym.Env):
             raise ValueError(f"fall_penalty must be a finite number >= 0, got {fall_penalty!r}")
         self._fall_penalty = float(fall_penalty)
         self._fall_cost = 0.0  # the penalty paid on the last step (0 unless it fell there)
+        self._mean_power = 0.0  # physics_rate_power: the last control step's mean mechanical power (W)
         self.model = model
         self.control = control
         self.ground_friction = float(ground_friction)
         self.balance_assist = bool(balance_assist)
         self.physics_rate_contacts = bool(physics_rate_contacts)
+        self.physics_rate_power = bool(physics_rate_power)
         self._forward_reward_weight = float(forward_reward_weight)
         self._ctrl_cost_weight = float(ctrl_cost_weight)
         self._healthy_reward = float(healthy_reward)
@@ -291,7 +297,7 @@ class HumanoidWalkEnv(gym.Env):
         # physics step per stepSimulation call; otherwise v0's stepping: one call per control step.
         self._one_call = not (
             self.balance_assist or self.physics_rate_contacts or ACTUATORS[self.control].needs_substeps or extra_hooks
-            or perturbations.needs_substeps
+            or perturbations.needs_substeps or self.physics_rate_power
         )
         gui = self.render_mode == "human"
         self._sim = Simulation(physics_hz, frame_skip, manual_substeps=not self._one_call, gui=gui)
@@ -348,6 +354,10 @@ class HumanoidWalkEnv(gym.Env):
             self._sim.client, self.body.body_id, self._sim.ground_id, feet, self.physics_dt, sample_steps
         )
         hooks.append(ContactHook(self._contacts))
+        self._power: PowerHook | None = None
+        if self.physics_rate_power:
+            self._power = PowerHook(self._actuator, self._sim.client, self.body.body_id, self.body.joint_ids)
+            hooks.append(self._power)
         hooks.extend(self._perturbations.hooks)  # pushes, friction changes (the options'; none by default)
         hooks.extend(extra_hooks)  # the caller's, after the env's own
         self._substeps = SubstepLoop(self._sim, self._actuator, hooks)
@@ -469,6 +479,7 @@ class HumanoidWalkEnv(gym.Env):
         self._x_velocity = 0.0
         self._ctrl_cost = 0.0
         self._fall_cost = 0.0
+        self._mean_power = 0.0
         self._assist_torque = (0.0, 0.0, 0.0)
         self._assist_power = self._assist_positive_power = 0.0
         self._push_force = (0.0, 0.0, 0.0)
@@ -482,6 +493,8 @@ class HumanoidWalkEnv(gym.Env):
         x_before = self._state.position[0]
         self._actuator.command(action)
         self._substeps.run(self)
+        if self._power is not None:
+            self._mean_power = self._power.pop_mean()
         if self._assist is not None:
             self._assist_torque, self._assist_power, self._assist_positive_power = self._assist.pop_means()
         self._push_force = self._perturbations.push_force()
@@ -570,6 +583,13 @@ class HumanoidWalkEnv(gym.Env):
         out[10 + 2 * n :] = (float(s.left_contact), float(s.right_contact), s.head_forward, s.head_lateral)
         return out
 
+    def _mechanical_power(self, s: BodyState) -> float:
+        """``sum |tau * omega|`` (W): the mean over the control step's physics steps with ``physics_rate_power``;
+        by default one sample at the step's end (the last physics step's torques times the joint speeds)."""
+        if self._power is not None:
+            return self._mean_power
+        return float(np.abs(self._actuator.applied_torques(s) * s.joint_velocities).sum())
+
     def _info(self, physics_error: bool) -> dict[str, Any]:
         s = self._state
         return {
@@ -583,7 +603,7 @@ class HumanoidWalkEnv(gym.Env):
             "fall_penalty": self._fall_cost,
             "left_foot_contact": s.left_contact,
             "right_foot_contact": s.right_contact,
-            "mechanical_power": float(np.abs(self._actuator.applied_torques(s) * s.joint_velocities).sum()),
+            "mechanical_power": self._mechanical_power(s),
             "foot_contacts": self._contacts.totals(),
             "assist_torque": self._assist_torque,
             "assist_power": self._assist_power,
@@ -597,7 +617,7 @@ class HumanoidWalkEnv(gym.Env):
 #: What belongs to the env's own PyBullet client and is built anew when a pickled env is restored.
 _REBUILT_ON_UNPICKLE = frozenset(
     {"_sim", "body", "_actuator", "_contacts", "_substeps", "_snapshot", "_init_kwargs", "_assist",
-     "_perturbations"}
+     "_perturbations", "_power"}
 )
 
 

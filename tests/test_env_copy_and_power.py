@@ -26,6 +26,7 @@ CONFIGS = [
     ("HumanoidWalk-v1", {"control": "torque", "balance_assist": True}),
     ("HumanoidWalk-v1", {"control": "pd"}),
     ("HumanoidWalk-v1", {"control": "pd", "balance_assist": True}),
+    ("HumanoidWalk-v1", {"control": "pd", "physics_rate_power": True}),
 ]
 
 
@@ -133,3 +134,50 @@ def test_a_never_reset_env_copies_too():
     np.testing.assert_array_equal(env.reset(seed=1)[0], twin.reset(seed=1)[0])
     env.close()
     twin.close()
+
+
+@pytest.mark.parametrize(
+    ("env_id", "kwargs"),
+    [("HumanoidWalk-v0", {"balance_assist": True}), ("HumanoidWalk-v1", {"control": "torque"}),
+     ("HumanoidWalk-v1", {"control": "pd"})],
+)  # fmt: skip
+def test_physics_rate_power_is_the_mean_over_the_physics_steps(env_id, kwargs):
+    """physics_rate_power=True: info's power is the mean of sum |tau omega| read after each physics step (an
+    independent hook reads it here); the physics is the same as without it, whose end-of-step sample differs."""
+    from humanoid_walk_env.substeps import SubstepHook
+
+    class Reader(SubstepHook):
+        def __init__(self) -> None:
+            self.powers: list[float] = []
+
+        def after_substep(self, env, k: int) -> None:
+            body = env.body
+            states = body.client.getJointStates(body.body_id, list(body.joint_ids))
+            tau = np.array([s[3] for s in states])
+            if env.control == "pd":
+                tau = tau + env._actuator.servos.offsets
+            elif env.control == "torque":
+                tau = env._actuator.command_in_force
+            self.powers.append(float(np.abs(tau * np.array([s[1] for s in states])).sum()))
+
+    def run(**extra):
+        reader = Reader()
+        env = gym.make(env_id, substep_hooks=[reader], **kwargs, **extra)
+        env.reset(seed=0)
+        rng = np.random.default_rng(0)
+        rows = []
+        for _ in range(20):
+            reader.powers.clear()
+            obs, _, terminated, _, info = env.step(rng.uniform(-0.5, 0.5, env.action_space.shape).astype(np.float32))
+            rows.append((obs, info["mechanical_power"], np.mean(reader.powers)))
+            if terminated:
+                break
+        env.close()
+        return rows
+
+    sampled, integrated = run(), run(physics_rate_power=True)
+    assert len(sampled) == len(integrated) > 5
+    for (o1, _, _), (o2, p2, mean) in zip(sampled, integrated):
+        np.testing.assert_array_equal(o1, o2)  # reading the power changes nothing in the world
+        assert p2 == pytest.approx(mean, rel=1e-9, abs=1e-9)
+    assert any(abs(p1 - p2) > 0.05 * p2 for (_, p1, _), (_, p2, _) in zip(sampled, integrated))
