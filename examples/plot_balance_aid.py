@@ -14,7 +14,7 @@ import pathlib
 import sys
 
 from humanoid_walk_cli.ladder import Ladder
-from humanoid_walk_cli.ladder_report import plot_ladders
+from humanoid_walk_cli.ladder.report import plot_ladders
 
 
 def main() -> None:

@@ -16,7 +16,7 @@ from typing import Any
 from humanoid_walk_cli.algos import ALGOS
 from humanoid_walk_cli.compare.queue import add_queue_arguments
 from humanoid_walk_cli.envs import COMPARE_ENV_IDS, ENV_IDS, VEC_ENVS
-from humanoid_walk_cli.ladder_cmd import add_ladder_parser, run_ladder_command
+from humanoid_walk_cli.ladder.command import add_ladder_parser, run_ladder_command
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
 from humanoid_walk_cli.records import aid_words, env_aid_words
 from humanoid_walk_cli.robustness.cmd import add_robustness_parser, run_robustness_command

@@ -318,8 +318,8 @@ def write_outputs(config: CompareConfig, summaries: Sequence[RunSummary]) -> lis
     ladders = pooled_ladders([s.ladder for s in ordered if s.ladder])
     ladder_section = ""
     if ladders:
-        from humanoid_walk_cli.ladder_cmd import write_ladder_outputs
-        from humanoid_walk_cli.ladder_report import ladder_markdown
+        from humanoid_walk_cli.ladder.command import write_ladder_outputs
+        from humanoid_walk_cli.ladder.report import ladder_markdown
 
         written += write_ladder_outputs(ladders, out, subtitle=f"after training; {budget}")
         ladder_section = "\n## How much help each agent needs: the aid ladder (episodes pooled over seeds)\n\n"

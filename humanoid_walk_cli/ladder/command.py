@@ -12,7 +12,7 @@ from typing import Any
 
 from humanoid_walk_cli.algos import ALGOS, get_algo
 from humanoid_walk_cli.envs import ENV_IDS, check_env_id, make_vec_env, normalise_env_kwargs
-from humanoid_walk_cli.ladder import DEFAULT_LEVELS, Ladder, check_levels, describe_level, run_ladder
+from humanoid_walk_cli.ladder.run import DEFAULT_LEVELS, Ladder, check_levels, describe_level, run_ladder
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
 
 
@@ -144,7 +144,7 @@ def write_ladder_outputs(ladders: Sequence[Ladder], out: pathlib.Path, subtitle:
     :param out: the folder
     :param subtitle: a line under the figure's title
     """
-    from humanoid_walk_cli.ladder_report import ladder_markdown, plot_ladders, write_ladder_csv
+    from humanoid_walk_cli.ladder.report import ladder_markdown, plot_ladders, write_ladder_csv
 
     out.mkdir(parents=True, exist_ok=True)
     labels = {name: spec.label for name, spec in ALGOS.items()}

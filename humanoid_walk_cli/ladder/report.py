@@ -9,7 +9,7 @@ import math
 import pathlib
 from collections.abc import Sequence
 
-from humanoid_walk_cli.ladder import WALKING_STEPS, WALKING_VELOCITY, Ladder, describe_level
+from humanoid_walk_cli.ladder.run import WALKING_STEPS, WALKING_VELOCITY, Ladder, describe_level
 
 _COLUMNS = ("distance", "episode_length", "velocity", "reliance")
 
