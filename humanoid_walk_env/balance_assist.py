@@ -90,7 +90,7 @@ class BalanceAssist:
         apply = functools.partial(pybullet.applyExternalTorque, body_id, -1, physicsClientId=cid)
         torque, world, sums = self.torque, pybullet.WORLD_FRAME, self._sums
 
-        def apply_aid() -> None:
+        def apply_aid(env=None, k=None) -> None:  # (env, k): a substep hook's signature, unused
             w = get_velocity()[1]
             t = torque(get_base()[1], w)
             apply(t, world)

@@ -78,7 +78,7 @@ def torque_limit(joint_name: str) -> float:
     raise ValueError(f"no torque limit is known for joint {joint_name!r}")
 
 
-@dataclass
+@dataclass(slots=True)
 class BodyState:
     """One reading of the humanoid, in world coordinates (SI units)."""
 
@@ -179,6 +179,13 @@ class Humanoid:
             pybullet.getContactPoints, bodyA=b, bodyB=ground_id, physicsClientId=cid
         )
         self._motor_array = functools.partial(pybullet.setJointMotorControlArray, b, ids, physicsClientId=cid)
+        self._torque_array = functools.partial(
+            pybullet.setJointMotorControlArray, b, ids, pybullet.TORQUE_CONTROL, physicsClientId=cid
+        )
+        self._reset_base = functools.partial(pybullet.resetBasePositionAndOrientation, b, physicsClientId=cid)
+        self._reset_velocity = functools.partial(pybullet.resetBaseVelocity, b, physicsClientId=cid)
+        self._reset_joint = functools.partial(pybullet.resetJointState, b, physicsClientId=cid)
+        self._collide = functools.partial(pybullet.performCollisionDetection, physicsClientId=cid)
 
     @property
     def n_joints(self) -> int:
@@ -204,13 +211,13 @@ class Humanoid:
         ran. Lifting the body clear and running collision detection drops those manifolds, so an
         episode depends on its seed and actions only.
         """
-        c = self.client
-        c.resetBasePositionAndOrientation(self.body_id, (0.0, 0.0, 100.0), (0.0, 0.0, 0.0, 1.0))
-        c.performCollisionDetection()
-        c.resetBasePositionAndOrientation(self.body_id, self.start_position, (0.0, 0.0, 0.0, 1.0))
-        c.resetBaseVelocity(self.body_id, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+        reset_base, reset_joint = self._reset_base, self._reset_joint
+        reset_base((0.0, 0.0, 100.0), (0.0, 0.0, 0.0, 1.0))
+        self._collide()
+        reset_base(self.start_position, (0.0, 0.0, 0.0, 1.0))
+        self._reset_velocity((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
         for j, q, v in zip(self.joint_ids, joint_positions.tolist(), joint_velocities.tolist()):
-            c.resetJointState(self.body_id, j, q, v)
+            reset_joint(j, q, v)
 
     def set_position_targets(self, targets: np.ndarray) -> None:
         """Drive every joint toward ``targets`` (radians) with position motors of bounded force."""
@@ -230,7 +237,7 @@ class Humanoid:
 
     def set_torques(self, torques: list[float]) -> None:
         """Apply joint torques (N*m, a list in joint order) for the next ``stepSimulation`` call only."""
-        self._motor_array(pybullet.TORQUE_CONTROL, forces=torques)
+        self._torque_array(forces=torques)
 
     def feet_pressing(self) -> tuple[bool, bool]:
         """Whether the (left, right) foot presses on the ground after the last physics step."""

@@ -141,8 +141,12 @@ class FootContactCounter:
                     right = True
         return left, right
 
-    def sample(self) -> None:
-        """Count the contacts after a physics step (or after ``sample_steps`` of them, read once)."""
+    def sample(self, env=None, k: int | None = None) -> None:
+        """Count the contacts after a physics step (or after ``sample_steps`` of them, read once).
+
+        :param env: unused (the substep hook's signature, so the env's loop calls this directly)
+        :param k: unused likewise
+        """
         steps = self.sample_steps
         self.step += steps
         #: (left, right) pressing after the last physics step: the env's state reads it instead of asking again.
@@ -156,8 +160,20 @@ class FootContactCounter:
             self._right_steps += steps
         else:
             self._flight_steps += steps
-        self._update_foot(0, left)
-        self._update_foot(1, right)
+        # A foot whose stance state does not change costs one comparison (the hot path, every physics step).
+        stance = self._stance
+        if left:
+            self._last_contact[0] = self.step
+            if not stance[0]:
+                self._update_foot(0, True)
+        elif stance[0]:
+            self._update_foot(0, False)
+        if right:
+            self._last_contact[1] = self.step
+            if not stance[1]:
+                self._update_foot(1, True)
+        elif stance[1]:
+            self._update_foot(1, False)
 
     def _update_foot(self, foot: int, pressing: bool) -> None:
         if pressing:

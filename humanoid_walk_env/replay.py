@@ -26,13 +26,16 @@ class EpisodeRecord:
 
     def __init__(self, max_steps: int = MAX_REPLAY_STEPS) -> None:
         self.max_steps = int(max_steps)
-        self.reset_rng: np.random.Generator | None = None
+        # The reset's random state: its bit generator's class and state (a dict of ints), not a deepcopy
+        # of the generator, which cost about 40 us at every reset for a copy that is rarely made.
+        self.reset_rng: tuple[type, dict[str, Any]] | None = None
         self.actions: list[np.ndarray] = []
         self.overflowed = False
 
     def start(self, np_random: np.random.Generator) -> None:
-        """A reset: keep the random state it draws from (a copy) and forget the actions."""
-        self.reset_rng = copy.deepcopy(np_random)
+        """A reset: keep the random state it draws from and forget the actions."""
+        bit_generator = np_random.bit_generator
+        self.reset_rng = (type(bit_generator), bit_generator.state)
         self.actions = []
         self.overflowed = False
 
@@ -55,7 +58,10 @@ class EpisodeRecord:
         """Replay the episode in ``env``, a freshly built env of the same arguments (nothing if never reset)."""
         if self.reset_rng is None:
             return
-        env._np_random = copy.deepcopy(self.reset_rng)
+        kind, state = self.reset_rng
+        bit_generator = kind()
+        bit_generator.state = copy.deepcopy(state)
+        env._np_random = np.random.Generator(bit_generator)
         env.reset()
         for action in self.actions:
             env.step(action)

@@ -64,11 +64,12 @@ class AssistHook(SubstepHook):
     def __init__(self, assist: BalanceAssist, client, body_id: int) -> None:
         self.assist = assist
         self._apply = assist.hook(client, body_id)
+        self.before_substep = self._apply  # bound here: one Python call per physics step instead of two
 
     def reset(self, env: HumanoidWalkEnv) -> None:
         self.assist.clear()
 
-    def before_substep(self, env: HumanoidWalkEnv, k: int) -> None:
+    def before_substep(self, env: HumanoidWalkEnv, k: int) -> None:  # replaced per instance by the aid's hook
         self._apply()
 
 
@@ -80,11 +81,13 @@ class ContactHook(SubstepHook):
 
     def __init__(self, counter: FootContactCounter) -> None:
         self.counter = counter
+        # The counter's own method, bound here: one Python call per physics step instead of two.
+        self.after_substep = counter.sample
 
     def reset(self, env: HumanoidWalkEnv) -> None:
         self.counter.reset()
 
-    def after_substep(self, env: HumanoidWalkEnv, k: int) -> None:
+    def after_substep(self, env: HumanoidWalkEnv, k: int) -> None:  # replaced per instance by counter.sample
         self.counter.sample()
 
 

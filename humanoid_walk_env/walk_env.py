@@ -511,14 +511,19 @@ class HumanoidWalkEnv(gym.Env):
         self._x_velocity = (state.position[0] - x_before) / self.dt
         self._ctrl_cost = self.control_cost(action) if self._ctrl_cost_weight else 0.0
         self._obs = obs
-        reward = self.forward_reward - self._ctrl_cost + self.healthy_reward
-        self._fall_cost = self._fall_penalty if (self._fall_penalty and was_healthy and not self.is_healthy) else 0.0
+        # The reward terms once (the properties compute the same for callers between steps).
+        low, high = self._healthy_z_range
+        healthy = low < self._perturbations.height(state.position) < high
+        forward_reward = self._forward_reward_weight * self._x_velocity
+        healthy_reward = float(healthy) * self._healthy_reward
+        reward = forward_reward - self._ctrl_cost + healthy_reward
+        self._fall_cost = self._fall_penalty if (self._fall_penalty and was_healthy and not healthy) else 0.0
         if self._fall_cost:
             reward -= self._fall_cost
-        terminated = self._terminate_when_unhealthy and not self.is_healthy
+        terminated = self._terminate_when_unhealthy and not healthy
         if self.render_mode == "human":
             self.render()
-        return self._obs.copy(), reward, terminated, False, self._info(physics_error=False)
+        return obs.copy(), reward, terminated, False, self._info(False, forward_reward, healthy_reward)
 
     def render(self):
         if self.render_mode is None:
@@ -561,23 +566,24 @@ class HumanoidWalkEnv(gym.Env):
 
     # ------------------------------------------------------------------ internals
     def _checked_action(self, action) -> np.ndarray:
-        a = np.asarray(action, dtype=np.float64)
+        a = np.array(action, dtype=np.float64)  # a copy, so the clipping below may work in place
         if a.shape != self._action_shape:
             raise ValueError(f"action must have shape {self._action_shape}, got {a.shape}")
         # One reduction on the hot path; the full check only when the sum is not finite (NaN, inf,
         # or an overflow of huge but finite values, which are clipped like any other).
         if not math.isfinite(a.sum()) and not np.isfinite(a).all():
             raise ValueError(f"action must be finite, got {a.tolist()}")
-        # The ufuncs directly: np.clip's argument handling costs more than the clipping here.
-        return np.minimum(np.maximum(a, -1.0), 1.0)
+        # The ufuncs directly, in place: np.clip's argument handling costs more than the clipping here.
+        np.maximum(a, -1.0, out=a)
+        return np.minimum(a, 1.0, out=a)
 
     def _observation(self, s: BodyState) -> np.ndarray:
         n = self.body.n_joints
-        out = np.empty(len(self.observation_names), dtype=np.float32)
-        out[0] = self._perturbations.height(s.position)
-        out[1:4] = euler_from_quaternion(s.orientation)
-        out[4:7] = s.linear_velocity
-        out[7:10] = s.angular_velocity
+        out = np.empty(10 + 2 * n + 4, dtype=np.float32)
+        roll, pitch, yaw = euler_from_quaternion(s.orientation)
+        (vx, vy, vz), (wx, wy, wz) = s.linear_velocity, s.angular_velocity
+        height = self._perturbations.height(s.position)  # z on the level plane
+        out[:10] = (height, roll, pitch, yaw, vx, vy, vz, wx, wy, wz)  # one conversion for the torso's ten
         out[10 : 10 + n] = (s.joint_positions - self._joint_mid) / self._joint_half
         out[10 + n : 10 + 2 * n] = s.joint_velocities * JOINT_VELOCITY_SCALE
         out[10 + 2 * n :] = (float(s.left_contact), float(s.right_contact), s.head_forward, s.head_lateral)
@@ -590,16 +596,18 @@ class HumanoidWalkEnv(gym.Env):
             return self._mean_power
         return float(np.abs(self._actuator.applied_torques(s) * s.joint_velocities).sum())
 
-    def _info(self, physics_error: bool) -> dict[str, Any]:
+    def _info(
+        self, physics_error: bool, forward_reward: float | None = None, healthy_reward: float | None = None
+    ) -> dict[str, Any]:
         s = self._state
         return {
             "x_position": s.position[0],
             "y_position": s.position[1],
             "x_velocity": self._x_velocity,
             "torso_z": self._perturbations.height(s.position),
-            "forward_reward": self.forward_reward,
+            "forward_reward": self.forward_reward if forward_reward is None else forward_reward,
             "ctrl_cost": self._ctrl_cost,
-            "healthy_reward": self.healthy_reward,
+            "healthy_reward": self.healthy_reward if healthy_reward is None else healthy_reward,
             "fall_penalty": self._fall_cost,
             "left_foot_contact": s.left_contact,
             "right_foot_contact": s.right_contact,

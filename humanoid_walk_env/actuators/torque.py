@@ -27,6 +27,7 @@ class TorqueActuator(Actuator):
         self._send_at_command = bool(send_at_command)
         self._limits = body.torque_limits
         self._torques: list[float] = []  # the command as a list, converted once per control step
+        self._send = body.set_torques
         self.command_in_force = np.zeros(body.n_joints)
 
     def reset(self, joint_positions: np.ndarray) -> None:
@@ -36,10 +37,10 @@ class TorqueActuator(Actuator):
         self.command_in_force = action * self._limits
         self._torques = self.command_in_force.tolist()
         if self._send_at_command:
-            self.body.set_torques(self._torques)
+            self._send(self._torques)
 
     def before_substep(self) -> None:
-        self.body.set_torques(self._torques)
+        self._send(self._torques)
 
     def applied_torques(self, state: BodyState) -> np.ndarray:
         # PyBullet reports no applied motor torque under TORQUE_CONTROL (always 0): the commanded torques,
