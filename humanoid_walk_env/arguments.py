@@ -4,21 +4,11 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from humanoid_walk_env.actuators import CONTROL_MODES
 from humanoid_walk_env.body import MODELS
+from humanoid_walk_env.checks import check_int, check_number
 
 RENDER_MODES = ("human", "rgb_array")
-
-
-def is_real(value) -> bool:
-    """A real number that is not a bool."""
-    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
-
-
-def _is_count(value) -> bool:
-    return not isinstance(value, bool) and isinstance(value, (int, np.integer))
 
 
 def check_arguments(
@@ -30,35 +20,24 @@ def check_arguments(
         raise ValueError(f"model must be one of {sorted(MODELS)}, got {model!r}")
     if control not in CONTROL_MODES:
         raise ValueError(f"control must be one of {list(CONTROL_MODES)}, got {control!r}")
-    for name, value in (("ground_friction", ground_friction), ("foot_friction", foot_friction)):
-        if not is_real(value) or not math.isfinite(value) or value < 0:
-            raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
-    if not _is_count(frame_skip) or frame_skip < 1:
-        raise ValueError(f"frame_skip must be an integer >= 1, got {frame_skip!r}")
-    if not is_real(physics_hz) or not math.isfinite(physics_hz) or physics_hz <= 0:
-        raise ValueError(f"physics_hz must be a finite number > 0, got {physics_hz!r}")
-    for name, value in (
-        ("forward_reward_weight", forward_reward_weight),
-        ("ctrl_cost_weight", ctrl_cost_weight),
-        ("healthy_reward", healthy_reward),
-    ):
-        if not is_real(value) or not math.isfinite(value):
-            raise ValueError(f"{name} must be a finite number, got {value!r}")
-    if ctrl_cost_weight < 0:
-        raise ValueError(f"ctrl_cost_weight must be >= 0, got {ctrl_cost_weight!r}")
+    check_number("ground_friction", ground_friction, 0.0)
+    check_number("foot_friction", foot_friction, 0.0)
+    check_int("frame_skip", frame_skip, 1)
+    check_number("physics_hz", physics_hz, 0.0, strict=True)
+    check_number("forward_reward_weight", forward_reward_weight)
+    check_number("ctrl_cost_weight", ctrl_cost_weight, 0.0)
+    check_number("healthy_reward", healthy_reward)
     try:
         low, high = (float(v) for v in healthy_z_range)
     except (TypeError, ValueError):
         raise ValueError(f"healthy_z_range must be a pair (low, high), got {healthy_z_range!r}") from None
     if not (math.isfinite(low) and math.isfinite(high) and low < high):
         raise ValueError(f"healthy_z_range must be finite with low < high, got {healthy_z_range!r}")
-    if not is_real(reset_noise_scale) or not math.isfinite(reset_noise_scale) or reset_noise_scale < 0:
-        raise ValueError(f"reset_noise_scale must be a finite number >= 0, got {reset_noise_scale!r}")
+    check_number("reset_noise_scale", reset_noise_scale, 0.0)
     if render_mode is not None and render_mode not in RENDER_MODES:
         raise ValueError(f"render_mode must be None or one of {list(RENDER_MODES)}, got {render_mode!r}")
-    for name, value in (("width", width), ("height", height)):
-        if not _is_count(value) or value < 1:
-            raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+    check_int("width", width, 1)
+    check_int("height", height, 1)
 
 
 def check_hooks(substep_hooks) -> list:

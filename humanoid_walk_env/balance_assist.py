@@ -14,11 +14,12 @@ from __future__ import annotations
 
 import functools
 import math
-import numbers
 from collections.abc import Callable
 
 import pybullet
 from pybullet_utils.bullet_client import BulletClient
+
+from humanoid_walk_env.checks import check_number
 
 #: The yaw gains as a fraction of the roll/pitch gains at the defaults (300 / 1500 and 30 / 150).
 #: ``set_gains`` keeps this ratio, so lowering kp lowers the whole aid and kp 0 switches it all off.
@@ -26,9 +27,7 @@ YAW_RATIO = 0.2
 
 
 def _check_gain(name: str, value: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value < 0.0:
-        raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
-    return float(value)
+    return check_number(name, value, 0.0)
 
 
 class BalanceAssist:

@@ -11,9 +11,10 @@ import numpy as np
 from gymnasium import spaces
 
 from humanoid_walk_env.actuators import ACTUATORS, CONTROL_MODES, make_actuator  # noqa: F401  (CONTROL_MODES: here too)
-from humanoid_walk_env.arguments import RENDER_MODES, check_arguments, check_hooks, is_real
+from humanoid_walk_env.arguments import RENDER_MODES, check_arguments, check_hooks
 from humanoid_walk_env.balance_assist import BalanceAssist
 from humanoid_walk_env.body import BodyState, Humanoid, euler_from_quaternion
+from humanoid_walk_env.checks import check_number, is_number
 from humanoid_walk_env.foot_contacts import FootContactCounter
 from humanoid_walk_env.pd_servos import DEFAULT_KP, joint_gains
 from humanoid_walk_env.perturbations import PerturbationOptions, WorldPerturbations
@@ -261,9 +262,7 @@ class HumanoidWalkEnv(gym.Env):
         )  # fmt: skip
         extra_hooks = check_hooks(substep_hooks)
         perturbations = PerturbationOptions(pushes, ground_slope, friction_schedule)
-        if not is_real(fall_penalty) or not math.isfinite(fall_penalty) or fall_penalty < 0:
-            raise ValueError(f"fall_penalty must be a finite number >= 0, got {fall_penalty!r}")
-        self._fall_penalty = float(fall_penalty)
+        self._fall_penalty = check_number("fall_penalty", fall_penalty, 0.0)
         self._fall_cost = 0.0  # the penalty paid on the last step (0 unless it fell there)
         self._mean_power = 0.0  # physics_rate_power: the last control step's mean mechanical power (W)
         self.model = model
@@ -417,10 +416,10 @@ class HumanoidWalkEnv(gym.Env):
             without ``balance_assist`` (its physics steps are not taken one by one)
         """
         if assist_kd is None:
-            assist_kd = assist_kp / 10.0 if is_real(assist_kp) else assist_kp  # a bad kp is named below
+            assist_kd = assist_kp / 10.0 if is_number(assist_kp) else assist_kp  # a bad kp is named below
         if self._assist is None:
             for name, value in (("assist_kp", assist_kp), ("assist_kd", assist_kd)):
-                if not (is_real(value) and value == 0.0):
+                if not (is_number(value) and value == 0.0):
                     raise ValueError(
                         f"{name}: this env was built with balance_assist=False, so only 0 is allowed, got {value!r}; "
                         "build it with balance_assist=True to change the aid"

@@ -16,13 +16,14 @@ exploration boost included, so a loaded model resumes at the level it reached, w
 from __future__ import annotations
 
 import math
-import numbers
 from collections import deque
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
+
+from humanoid_walk_env.checks import check_fraction, check_int, check_number
 
 #: The attribute of the model that holds the curriculum's state (saved with the model).
 STATE_ATTRIBUTE = "assist_curriculum_state"
@@ -63,23 +64,6 @@ class ExplorationBoost:
 
     def __getstate__(self) -> dict[str, Any]:
         return {**self.__dict__, "clock": None}  # the clock is a bound method of the model: not saved
-
-
-def _check_fraction(name: str, value: float, low_open: bool = True, high_open: bool = True) -> float:
-    ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
-    if ok:
-        ok = (value > 0.0 if low_open else value >= 0.0) and (value < 1.0 if high_open else value <= 1.0)
-    if not ok:
-        interval = f"{'(' if low_open else '['}0, 1{')' if high_open else ']'}"
-        raise ValueError(f"{name} must be a number in {interval}, got {value!r}")
-    return float(value)
-
-
-def _check_number(name: str, value: float, minimum: float = 0.0) -> float:
-    allowed = "a finite number" + ("" if minimum == -math.inf else f" >= {minimum:g}")
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value) or value < minimum:
-        raise ValueError(f"{name} must be {allowed}, got {value!r}")
-    return float(value)
 
 
 class AssistCurriculum(BaseCallback):
@@ -129,26 +113,24 @@ class AssistCurriculum(BaseCallback):
         verbose: int = 0,
     ) -> None:
         super().__init__(verbose=verbose)
-        self.factor = _check_fraction("factor", factor)
-        self.min_episode_length = _check_number("min_episode_length", min_episode_length)
-        self.velocity_fraction = _check_fraction("velocity_fraction", velocity_fraction, False, False)
-        self.min_velocity = _check_number("min_velocity", min_velocity, -math.inf)
-        if isinstance(window, bool) or not isinstance(window, (int, np.integer)) or window < 1:
-            raise ValueError(f"window must be an integer >= 1, got {window!r}")
-        self.window = int(window)
-        self.floor = _check_number("floor", floor)
-        self.kd_ratio = _check_number("kd_ratio", kd_ratio)
+        self.factor = check_fraction("factor", factor, low_open=True, high_open=True)
+        self.min_episode_length = check_number("min_episode_length", min_episode_length, 0.0)
+        self.velocity_fraction = check_fraction("velocity_fraction", velocity_fraction)
+        self.min_velocity = check_number("min_velocity", min_velocity)
+        self.window = check_int("window", window, 1)
+        self.floor = check_number("floor", floor, 0.0)
+        self.kd_ratio = check_number("kd_ratio", kd_ratio, 0.0)
         if isinstance(patience, bool) or not isinstance(patience, (int, np.integer)) or patience < 0:
             raise ValueError(f"patience must be an integer >= 0, got {patience!r}")
         self.patience = int(patience)
         self.collapse_length = (
-            self.min_episode_length if collapse_length is None else _check_number("collapse_length", collapse_length)
+            self.min_episode_length
+            if collapse_length is None
+            else check_number("collapse_length", collapse_length, 0.0)
         )
         self.save_path = save_path
-        self.exploration_boost = _check_fraction("exploration_boost", exploration_boost, False, False)
-        if isinstance(boost_steps, bool) or not isinstance(boost_steps, (int, np.integer)) or boost_steps < 1:
-            raise ValueError(f"boost_steps must be an integer >= 1, got {boost_steps!r}")
-        self.boost_steps = int(boost_steps)
+        self.exploration_boost = check_fraction("exploration_boost", exploration_boost)
+        self.boost_steps = check_int("boost_steps", boost_steps, 1)
         self.state: dict[str, Any] = {}
         self._episodes: deque[tuple[float, float]] = deque(maxlen=self.window)
 

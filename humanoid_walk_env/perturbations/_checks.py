@@ -8,10 +8,7 @@ from typing import Any
 
 import numpy as np
 
-
-def is_real(value: Any) -> bool:
-    """A finite-or-not real number that is not a bool."""
-    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool)
+from humanoid_walk_env.checks import is_number
 
 
 def entries(option: str, value: Any, width: int, shape: str) -> list[tuple[float, ...]]:
@@ -31,7 +28,7 @@ def entries(option: str, value: Any, width: int, shape: str) -> list[tuple[float
     for i, entry in enumerate(value):
         if isinstance(entry, (str, bytes)) or not isinstance(entry, (Sequence, np.ndarray)) or len(entry) != width:
             raise ValueError(f"{option}[{i}] must be {shape} ({width} numbers), got {entry!r}")
-        if not all(is_real(v) and math.isfinite(v) for v in entry):
+        if not all(is_number(v) and math.isfinite(v) for v in entry):
             raise ValueError(f"{option}[{i}] must hold finite numbers {shape}, got {entry!r}")
         out.append(tuple(float(v) for v in entry))
     return out

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from humanoid_walk_env.perturbations._checks import is_real
+from humanoid_walk_env.checks import is_number
 
 #: Steeper slopes are refused: past them the start pose itself slides or tips.
 MAX_SLOPE_DEG = 30.0
@@ -20,7 +20,7 @@ MAX_SLOPE_DEG = 30.0
 def check_ground_slope(value: Any) -> float:
     """:param value: degrees, within +-MAX_SLOPE_DEG
     :raises ValueError: naming ``ground_slope``"""
-    if not is_real(value) or not math.isfinite(value) or abs(value) > MAX_SLOPE_DEG:
+    if not is_number(value) or not math.isfinite(value) or abs(value) > MAX_SLOPE_DEG:
         raise ValueError(
             f"ground_slope must be a finite number of degrees in [-{MAX_SLOPE_DEG:g}, {MAX_SLOPE_DEG:g}] "
             f"(positive: +x uphill), got {value!r}"

@@ -13,29 +13,26 @@ from typing import Any, SupportsFloat
 import gymnasium as gym
 import numpy as np
 
+from humanoid_walk_env.checks import check_int, check_number
 from humanoid_walk_env.wrappers.repeat_means import RepeatMeans
 
 
 def check_positive_int(name: str, value: int) -> int:
-    """``value`` as an int, or ValueError naming the argument.
+    """An integer >= 1 (``checks.check_int``).
 
     :param name: the argument's name, for the message
     :param value: the value to check
     """
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
-    return int(value)
+    return check_int(name, value, 1)
 
 
 def check_positive_float(name: str, value: float) -> float:
-    """``value`` as a float, or ValueError naming the argument.
+    """A finite number > 0 (``checks.check_number``).
 
     :param name: the argument's name, for the message
     :param value: the value to check
     """
-    if not isinstance(value, (int, float, np.floating, np.integer)) or not np.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-    return float(value)
+    return check_number(name, value, 0.0, strict=True)
 
 
 def joint_indices(joint_names: Sequence[str], joints: Sequence[str] | None, argument: str) -> np.ndarray:

@@ -10,33 +10,18 @@ from typing import Any
 
 import numpy as np
 
-
-def _is_number(value: Any) -> bool:
-    return not isinstance(value, bool) and isinstance(value, (int, float, np.integer, np.floating))
-
-
-def check_fraction(name: str, value: float) -> float:
-    """A number in [0, 1] (a probability, a share of the budget, a discount factor).
-
-    :param name: the argument's name, for the message
-    :param value: the value to check
-    """
-    if not _is_number(value) or not 0.0 <= value <= 1.0:
-        raise ValueError(f"{name} must be a number in [0, 1], got {value!r}")
-    return float(value)
+from humanoid_walk_env.checks import check_fraction, check_number, is_number
+from humanoid_walk_env.checks import check_int as _check_int
 
 
 def check_int(name: str, value: int, minimum: int) -> int:
-    """An integer >= ``minimum`` (a float such as 4.0 is accepted when it is whole, as YAML gives).
+    """An integer >= ``minimum``; a whole float such as 4.0 is accepted, as YAML gives.
 
     :param name: the argument's name, for the message
     :param value: the value to check
     :param minimum: the least allowed value
     """
-    whole = _is_number(value) and np.isfinite(value) and int(value) == value
-    if not whole or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
+    return _check_int(name, value, minimum, whole_floats=True)
 
 
 def check_positive(name: str, value: float) -> float:
@@ -45,9 +30,7 @@ def check_positive(name: str, value: float) -> float:
     :param name: the argument's name, for the message
     :param value: the value to check
     """
-    if not _is_number(value) or not np.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-    return float(value)
+    return check_number(name, value, 0.0, strict=True)
 
 
 def check_q_init(value: Any, n_actions: int | None = None) -> float | tuple[float, ...]:
@@ -58,11 +41,11 @@ def check_q_init(value: Any, n_actions: int | None = None) -> float | tuple[floa
     :param value: a number or a sequence of numbers
     :param n_actions: the number of actions a sequence must have (None: not checked yet)
     """
-    if _is_number(value) and np.isfinite(value):
+    if is_number(value) and np.isfinite(value):
         return float(value)
     if isinstance(value, (list, tuple, np.ndarray)) and len(value) > 0:
         values = tuple(value)
-        if all(_is_number(v) and np.isfinite(v) for v in values) and (n_actions is None or len(values) == n_actions):
+        if all(is_number(v) and np.isfinite(v) for v in values) and (n_actions is None or len(values) == n_actions):
             return tuple(float(v) for v in values)
     wanted = "a finite number or a sequence of finite numbers" + ("" if n_actions is None else f", {n_actions} of them")
     raise ValueError(f"q_init must be {wanted} (one per action), got {value!r}")
@@ -77,7 +60,7 @@ def check_learning_rate(value: Any) -> Any:
     """
     if callable(value):
         return value
-    if not _is_number(value) or not 0.0 < value <= 1.0:
+    if not is_number(value) or not 0.0 < value <= 1.0:
         raise ValueError(f"learning_rate must be a number in (0, 1] or a schedule, got {value!r}")
     return float(value)
 
