@@ -110,7 +110,7 @@ class CommandedGait:
         return (actions[0] if obs.ndim == 1 else actions), next_phase
 
 
-#: Commands of :func:`wrap_gait_commands` when none are given.
+#: Commands of :func:`wrap_gait_commands` when none are given (BalancedGait's: the "sustainable" set below).
 DEFAULT_COMMANDS = {
     "hand-coded": [
         {"cadence": 1.0, "stride": 1.0},
@@ -119,9 +119,12 @@ DEFAULT_COMMANDS = {
         {"cadence": 1.0, "stride": 0.7},
         {"cadence": 1.0, "stride": 1.3},
     ],
-    # BalancedGait's default speed first (the "unchanged" action), then slower and faster ones.
-    "balanced": [{"target_speed": v} for v in (1.0, 0.7, 1.3, 1.6)],
 }
+#: BalancedGait's first default set (issue 18), its default speed first then slower and faster ones: the set
+#: docs/learners_unaided.md measured the learners with, and the shipped dqn and nn-delayed-q v1 walkers' (their
+#: config.yml names it). Two of its four speeds are known falls (1.3 and 1.6 m/s: BalancedGait falls there on
+#: every reset), so it is no longer the default (issue 21); pass it as ``commands`` to reproduce those runs.
+WIDE_SPEEDS: list[dict[str, float]] = [{"target_speed": v} for v in (1.0, 0.7, 1.3, 1.6)]
 
 
 #: Named action sets for BalancedGait (``commands="sustainable"``), each command relative to the controller's own
@@ -173,8 +176,9 @@ def wrap_gait_commands(
     :param env: a HumanoidWalk env
     :param controller: ``"balanced"`` (``BalancedGait``, target speed per decision) or ``"hand-coded"``
         (:class:`CommandedGait`, cadence and stride per decision)
-    :param commands: the action set; default :data:`DEFAULT_COMMANDS` of the controller; for ``"balanced"``
-        also a name of :data:`BALANCED_COMMAND_SETS` (commands relative to the controller's default speed)
+    :param commands: the action set, or for ``"balanced"`` a name of :data:`BALANCED_COMMAND_SETS` (commands
+        relative to the controller's default speed); default: ``"sustainable"`` for ``"balanced"`` (every
+        command walks), :data:`DEFAULT_COMMANDS` for ``"hand-coded"``
     :param decision_interval: control steps per decision
     :param initial_command: the command after a reset
     :param append_command: append the current command to the observation
@@ -197,6 +201,8 @@ def wrap_gait_commands(
         steered = BalancedGait(env, **kwargs)
     else:
         raise ValueError(f"controller must be 'balanced' or 'hand-coded', got {controller!r}")
+    if commands is None and controller == "balanced":
+        commands = "sustainable"  # not WIDE_SPEEDS: two of its speeds are known falls
     if isinstance(commands, str):
         if controller != "balanced":
             raise ValueError(f"commands: named sets are BalancedGait's (controller='balanced'), got {commands!r}")

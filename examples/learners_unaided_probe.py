@@ -19,7 +19,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv
 
 import humanoid_walk_env  # noqa: F401  (registers the ids)
 from baselines import BalancedGait
-from baselines.gait_commands import wrap_gait_commands
+from baselines.gait_commands import WIDE_SPEEDS, wrap_gait_commands
 from tree_agents import NNDelayedQ, PartitionTreeQ
 from tree_agents.nn_delayed_q.make_env import wrap_commands_for_nn_delayed_q
 
@@ -73,10 +73,13 @@ def main() -> None:
         return
 
     def make_tree_env() -> gym.Env:
-        return wrap_gait_commands(gym.make(args.env, **BalancedGait.env_kwargs()), controller="balanced")
+        # The set docs/learners_unaided.md measured with (no longer the default: two of its speeds fall).
+        env = gym.make(args.env, **BalancedGait.env_kwargs())
+        return wrap_gait_commands(env, controller="balanced", commands=WIDE_SPEEDS)
 
     def make_nets_env() -> gym.Env:
-        return wrap_commands_for_nn_delayed_q(gym.make(args.env, **BalancedGait.env_kwargs()), controller="balanced")
+        env = gym.make(args.env, **BalancedGait.env_kwargs())
+        return wrap_commands_for_nn_delayed_q(env, controller="balanced", commands=WIDE_SPEEDS)
 
     start = time.time()
     if args.what == "tree":

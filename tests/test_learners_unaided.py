@@ -15,7 +15,7 @@ from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import humanoid_walk_env  # noqa: F401  (registers the ids)
 from baselines.balanced_gait import BalancedGait
-from baselines.gait_commands import DEFAULT_COMMANDS, wrap_gait_commands
+from baselines.gait_commands import BALANCED_COMMAND_SETS, balanced_commands, wrap_gait_commands
 from tree_agents import NNDelayedQ, PartitionTreeQ
 from tree_agents.nn_delayed_q.make_env import wrap_commands_for_nn_delayed_q
 
@@ -49,8 +49,12 @@ def test_v1_entries_stand_on_balanced_gait_with_no_aid(path):
 @pytest.mark.filterwarnings("ignore:.*infinity:UserWarning", "ignore:.*different from the unwrapped:UserWarning")
 def test_balanced_gait_commands_pass_both_checkers():
     env = wrap_gait_commands(make_v1(), controller="balanced", decision_interval=5, append_phase=True)
-    assert env.action_space == gym.spaces.Discrete(len(DEFAULT_COMMANDS["balanced"]))
-    assert env.observation_names[-2:] == ("command_target_speed", "cycle_phase")
+    # The default set is the sustainable one (issue 21: the first default, WIDE_SPEEDS, had two known falls).
+    assert env.commands == balanced_commands(env.controller, "sustainable")
+    assert env.action_space == gym.spaces.Discrete(len(BALANCED_COMMAND_SETS["sustainable"]))
+    assert env.observation_names[-4:] == (
+        "command_target_speed", "command_step_offset", "command_step_offset_lateral", "cycle_phase"
+    )  # fmt: skip
     gym_check_env(env, skip_render_check=True)
     sb3_check_env(env, warn=False)
     env.close()
@@ -58,7 +62,7 @@ def test_balanced_gait_commands_pass_both_checkers():
 
 def test_command_zero_is_balanced_gait_at_its_default_speed_and_walks_unaided():
     env = wrap_gait_commands(make_v1(), controller="balanced", decision_interval=10)
-    assert env.commands[0] == {"target_speed": 1.0}
+    assert env.commands[0] == {"target_speed": 1.0, "step_offset": 0.0, "step_offset_lateral": 0.0}
     plain = make_v1()
     gait = BalancedGait(plain)
     obs, _ = env.reset(seed=0)
@@ -71,7 +75,7 @@ def test_command_zero_is_balanced_gait_at_its_default_speed_and_walks_unaided():
             action, state = gait.predict(plain_obs[None], state, start)
             start = np.zeros(1, dtype=bool)
             plain_obs, *_ = plain.step(action[0])
-    np.testing.assert_array_equal(obs[:-1], plain_obs)
+    np.testing.assert_array_equal(obs[: len(plain_obs)], plain_obs)  # the appended command follows
     assert info["x_position"] > 3.0
     env.close()
     plain.close()

@@ -5,6 +5,11 @@ n_timesteps: 3000.0
 env_wrapper:
 - baselines.gait_commands.wrap_gait_commands:
     controller: balanced
+    commands:
+    - target_speed: 1.0
+    - target_speed: 0.7
+    - target_speed: 1.3
+    - target_speed: 1.6
     decision_interval: 10
 env_kwargs:
   balance_assist: false

@@ -5,6 +5,11 @@ n_timesteps: 3000.0
 env_wrapper:
 - tree_agents.nn_delayed_q.make_env.wrap_commands_for_nn_delayed_q:
     controller: balanced
+    commands:
+    - target_speed: 1.0
+    - target_speed: 0.7
+    - target_speed: 1.3
+    - target_speed: 1.6
     decision_interval: 10
 env_kwargs:
   balance_assist: false
