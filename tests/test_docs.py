@@ -54,3 +54,11 @@ def test_readme_is_a_front_door():
     text = (ROOT / "README.md").read_text()
     assert "make demo" in text and "make test" in text
     assert len(text) < 12_000, "long text belongs in docs/*.md pages"
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+def test_no_page_names_a_scratch_folder(page):
+    """A reader cannot open a path on the machine the docs were written on (issue 21: humanoid_walk_v1.md
+    named its probe scripts there); scripts that matter live in examples/ or benchmarks/."""
+    text = page.read_text()
+    assert not re.findall(r"/work/\S*", text), re.findall(r"/work/\S*", text)
