@@ -15,40 +15,37 @@ import humanoid_walk_env  # noqa: F401  (registers the ids)
 from baselines import BalancedGait, BalancedGaitGains
 
 
-def test_walks_five_metres_with_no_aid_on_v1():
+def walk_eight_seconds(seed: int, **gait_kwargs) -> dict:
+    """BalancedGait on v1 with no aid for 480 control steps (8 s): the last info; a fall fails the test."""
     env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())
     assert not env.unwrapped.balance_assist
-    gait = BalancedGait(env)
-    obs, info = env.reset(seed=0)
+    gait = BalancedGait(env, **gait_kwargs)
+    obs, info = env.reset(seed=seed)
     state, start = None, np.array([True])
-    for _ in range(480):  # 8 s of simulated time
+    for _ in range(480):
         action, state = gait.predict(obs, state, episode_start=start)
         start = np.array([False])
         obs, _, terminated, truncated, info = env.step(action)
-        assert not terminated, f"fell at x = {info['x_position']:.2f} m"
+        assert not terminated, f"fell at ({info['x_position']:.2f}, {info['y_position']:.2f}) m"
+    env.close()
+    return info
+
+
+def test_walks_five_metres_with_no_aid_on_v1():
+    info = walk_eight_seconds(seed=0)
     assert info["x_position"] >= 5.0
     assert abs(info["y_position"]) < 1.0
     # Pinned: the default behaviour on v1 (heading 0, default gains and speed) must not change bit for bit;
     # learned walkers are trained over it.
     assert round(info["x_position"], 4) == 7.5155
-    env.close()
 
 
 def test_walks_at_a_heading_of_ninety_degrees():
     """At heading pi/2 the torso's roll and pitch errors are in the heading frame; damping them with the
     world-frame rates swapped roll and pitch damping, and it fell within 5-6.5 s (seeds 0, 1)."""
-    env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())
-    gait = BalancedGait(env, heading=np.pi / 2)
-    obs, info = env.reset(seed=1)
-    state, start = None, np.array([True])
-    for _ in range(480):  # 8 s of simulated time
-        action, state = gait.predict(obs, state, episode_start=start)
-        start = np.array([False])
-        obs, _, terminated, truncated, info = env.step(action)
-        assert not terminated, f"fell at ({info['x_position']:.2f}, {info['y_position']:.2f}) m"
+    info = walk_eight_seconds(seed=1, heading=np.pi / 2)
     assert info["y_position"] >= 5.0
     assert abs(info["x_position"]) < 1.5
-    env.close()
 
 
 def test_plain_loop_and_vec_env_batch_give_the_same_actions():
