@@ -36,8 +36,10 @@ from tree_agents.common import (
     check_positive,
     check_q_init,
     check_q_learning_arguments,
+    dump_time_logs,
     epsilon_greedy_actions,
     exploration_schedule,
+    record_rollout_logs,
 )
 from tree_agents.nn_delayed_q.arguments import (
     check_hidden_sizes,
@@ -50,7 +52,9 @@ from tree_agents.nn_delayed_q.command_controller import CommandFeatures, NetComm
 from tree_agents.nn_delayed_q.controller import FeatureReader, NetController
 from tree_agents.nn_delayed_q.delayed_q import encode_joint_actions
 from tree_agents.nn_delayed_q.delayed_q_loop import run_delayed_q_learning
+from tree_agents.nn_delayed_q.imitation import ImitationPhase
 from tree_agents.nn_delayed_q.imitation_loop import run_imitation
+from tree_agents.nn_delayed_q.imitation_trainer import ImitationTrainer
 from tree_agents.nn_delayed_q.make_env import (
     is_commanded_vec_env,
     is_scaled,
@@ -58,6 +62,7 @@ from tree_agents.nn_delayed_q.make_env import (
     read_scaled_env,
     wrap_for_nn_delayed_q,
 )
+from tree_agents.nn_delayed_q.phase_context import PhaseContext
 from tree_agents.nn_delayed_q.policies import NNDelayedQPolicy
 from tree_agents.nn_delayed_q.q_state import QStateEncoder, resolve_state_bins
 
@@ -395,7 +400,6 @@ class NNDelayedQ(BaseAlgorithm):
             "encoder",
             "exploration_schedule",
             "_imitation",
-            "_transitions",
             "_rng",
         ]
 
@@ -475,17 +479,90 @@ class NNDelayedQ(BaseAlgorithm):
         callback.on_training_start(locals(), globals())
         assert self.env is not None
 
+        ctx = self._phase_context(callback, total_timesteps)
         if not self.imitation_done:
             self._install_controllers()
             budget_end = start_steps + round(fraction * (total_timesteps - start_steps))
-            if not run_imitation(self, budget_end, total_timesteps, callback):
+            completed = self._imitate(ctx, budget_end)
+            if not completed:
                 callback.on_training_end()
                 return self
             self.imitation_done = True
             self._install_controllers()
-        run_delayed_q_learning(self, total_timesteps, callback, log_interval)
+        assert self.q_table is not None
+        run_delayed_q_learning(
+            ctx, self.q_table, self.encoder, delay=self.delay, gamma=self.gamma,
+            exploration_schedule=self.exploration_schedule, lr_schedule=self.lr_schedule,
+            coordinated=self.coordinated, total_timesteps=total_timesteps, log_interval=log_interval,
+        )  # fmt: skip
         callback.on_training_end()
         return self
+
+    def _imitate(self, ctx: PhaseContext, budget_end: int) -> bool:
+        """Phase 1 (``imitation_loop.run_imitation``) with a fresh trainer; False if a callback stopped it."""
+        trainer = ImitationTrainer(
+            self.policy.nets,
+            learning_rate=self.imitation_learning_rate,
+            batch_size=self.imitation_batch_size,
+            max_examples=self.imitation_max_examples,
+            seed=self.seed,
+        )
+        commanded = self.commands is not None
+        self._imitation = ImitationPhase(
+            trainer,
+            self.teacher,
+            self.reader,
+            self.joint_index,
+            chunk_size=self.imitation_chunk_size,
+            gradient_steps=self.imitation_gradient_steps,
+            threshold=self.imitation_threshold,
+            # A feedback teacher's actions have a range of their own: fit the nets' output to it.
+            net_output="target" if commanded else self.net_output,
+        )
+        completed, converged = run_imitation(
+            ctx, self._imitation, trainer, self.imitation_history, reader=self.reader,
+            joint_index=self.joint_index, joint_names=self.joint_names, action_space=self.action_space,
+            unit_action=self.unit_action, coordinated=self.coordinated, commanded=commanded,
+            command_eps=self.imitation_command_eps, budget_end=budget_end,
+        )  # fmt: skip
+        if converged is not None:
+            self.imitation_converged = converged
+        return completed
+
+    def _phase_context(self, callback: BaseCallback, total_timesteps: int) -> PhaseContext:
+        """What the phases' loops may use and change of this algorithm (the one place they reach it)."""
+        assert self.env is not None
+
+        def step(actions: np.ndarray) -> tuple:
+            new_obs, rewards, dones, infos, keep_going = self._step_env(actions, callback, {})
+            self._last_obs = new_obs
+            self._update_current_progress_remaining(self.num_timesteps, total_timesteps)
+            return new_obs, rewards, dones, infos, keep_going
+
+        def end_episode() -> int:
+            self._episode_num += 1
+            return self._episode_num
+
+        def add_updates(n: int) -> None:
+            self._n_updates += n
+
+        def set_exploration_rate(epsilon: float) -> None:
+            self.exploration_rate = epsilon
+
+        return PhaseContext(
+            env=self.env,
+            rng=self._rng,
+            logger=self.logger,
+            step=step,
+            num_timesteps=lambda: self.num_timesteps,
+            last_obs=lambda: self._last_obs,
+            end_episode=end_episode,
+            add_updates=add_updates,
+            n_updates=lambda: self._n_updates,
+            set_exploration_rate=set_exploration_rate,
+            record_rollout=lambda epsilon: record_rollout_logs(self, epsilon),
+            dump_logs=lambda: dump_time_logs(self),
+        )
 
     def _step_env(self, actions: np.ndarray, callback: BaseCallback, local_vars: dict[str, Any]) -> tuple:
         assert self.env is not None
