@@ -136,7 +136,11 @@ def seed_results(spec: AgentSpec, protocol: Protocol, seed: int) -> list[TrialRe
     :param seed: the reset seed
     """
     from humanoid_walk_cli.envs import make_env
-    from humanoid_walk_cli.ladder_cmd import agent_source
+
+    try:  # the ladder's command module, moving into the ladder/ package (issue 22): either place works
+        from humanoid_walk_cli.ladder.command import agent_source
+    except ImportError:
+        from humanoid_walk_cli.ladder_cmd import agent_source
 
     overrides = {"balance_assist": False, **spec.overrides}  # the lab measures the agent alone, unless told
     source = agent_source(spec.algo, spec.env_id, spec.folder, spec.exp_id, overrides, spec.agent_seed, None)
