@@ -6,9 +6,12 @@ command and reads the same state (base pose and velocity, joint states, foot con
 links) with raw pybullet calls, and does nothing else. Peers, when installed, run in the same
 process: PyBullet's HumanoidBulletEnv-v0 (pybullet_envs) and Gymnasium's MuJoCo Humanoid-v5
 (``pip install -e ".[bench]"`` brings mujoco).
-Rates are compared as ratios measured in one run, since the machines are shared and noisy.
+Rates are compared as ratios measured in one run, since the machines are shared and noisy. ``--clock process``
+times each loop by this process's CPU time instead of the wall clock: on a machine whose cores other jobs
+share, the wall clock also counts the time the process waited for a core (under a load of 15 on 2 cores
+the wall-clock ratios swung from 0.56 to 1.95 between rows of one run).
 
-    python benchmarks/env_speed.py [--steps 3000] [--repeats 3]
+    python benchmarks/env_speed.py [--steps 3000] [--repeats 3] [--clock wall|process]
 """
 
 from __future__ import annotations
@@ -23,6 +26,9 @@ import pybullet_data
 
 import humanoid_walk_env  # noqa: F401  (registers the env ids)
 from humanoid_walk_env.body import MODELS, POSITION_GAIN, VELOCITY_GAIN, torque_limit
+
+#: The clock every loop is timed by (``--clock``).
+_clock = time.perf_counter
 
 
 def bare_loop_rate(
@@ -55,7 +61,7 @@ def bare_loop_rate(
     pybullet.setJointMotorControlArray(body, ids, pybullet.VELOCITY_CONTROL, forces=[0.0] * n, physicsClientId=cid)
     start = pybullet.saveState(physicsClientId=cid)
     targets = mids
-    t0 = time.perf_counter()
+    t0 = _clock()
     for i in range(steps):
         if control == "position":
             pybullet.setJointMotorControlArray(
@@ -74,7 +80,7 @@ def bare_loop_rate(
         pybullet.getLinkStates(body, [left, right], physicsClientId=cid)
         if z < 0.8 or i % 1000 == 999:  # the env's episode end: fallen, or the time limit
             pybullet.restoreState(start, physicsClientId=cid)
-    rate = steps / (time.perf_counter() - t0)
+    rate = steps / (_clock() - t0)
     pybullet.disconnect(cid)
     return rate
 
@@ -136,7 +142,7 @@ def bare_pd_loop_rate(steps: int, frame_skip: int = 4, physics_hz: float = 240.0
     start = pybullet.saveState(physicsClientId=cid)
     ones = [1.0] * n
     k = 0
-    t0 = time.perf_counter()
+    t0 = _clock()
     for i in range(steps):
         for _ in range(frame_skip):
             pybullet.getJointStates(body, ids, physicsClientId=cid)
@@ -154,7 +160,7 @@ def bare_pd_loop_rate(steps: int, frame_skip: int = 4, physics_hz: float = 240.0
         pybullet.getLinkStates(body, [left, right], physicsClientId=cid)
         if ends[i]:
             pybullet.restoreState(start, physicsClientId=cid)
-    rate = steps / (time.perf_counter() - t0)
+    rate = steps / (_clock() - t0)
     pybullet.disconnect(cid)
     return rate
 
@@ -162,12 +168,12 @@ def bare_pd_loop_rate(steps: int, frame_skip: int = 4, physics_hz: float = 240.0
 def env_rate(env: gym.Env, steps: int, action: np.ndarray | None = None) -> float:
     env.reset(seed=0)
     a = np.zeros(env.action_space.shape, dtype=np.float32) if action is None else action
-    t0 = time.perf_counter()
+    t0 = _clock()
     for _ in range(steps):
         _, _, terminated, truncated, _ = env.step(a)
         if terminated or truncated:
             env.reset()
-    rate = steps / (time.perf_counter() - t0)
+    rate = steps / (_clock() - t0)
     env.close()
     return rate
 
@@ -232,11 +238,19 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=3000)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument(
+        "--clock", choices=("wall", "process"), default="wall", help="wall clock, or this process's CPU time"
+    )
+    parser.add_argument(
         "--env", default="HumanoidWalk-v0", help="the id of the position and torque rows (v1: its body)"
     )
     args = parser.parse_args()
+    global _clock
+    _clock = time.process_time if args.clock == "process" else time.perf_counter
     env_id = args.env
-    print(f"{env_id}: control steps/s, best of {args.repeats} runs of {args.steps} steps (frame skip 4, 240 Hz)")
+    print(
+        f"{env_id}: control steps/s, best of {args.repeats} runs of {args.steps} steps (frame skip 4, 240 Hz), "
+        f"{args.clock} clock"
+    )
     for control in ("position", "torque"):
         # Interleaved rounds, best of each: a load that comes and goes hits all three alike.
         # "one call": physics_rate_contacts=False, the bare loop's stepping (one stepSimulation per control
