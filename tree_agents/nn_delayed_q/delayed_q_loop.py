@@ -37,7 +37,8 @@ def run_delayed_q_learning(
     :param encoder: observation -> Q state
     :param delay: steps between a decision and the reward it is credited with
     :param gamma: the discount factor
-    :param exploration_schedule: epsilon over phase 2's remaining progress (1 -> 0)
+    :param exploration_schedule: epsilon over phase 2's remaining progress (1 -> 0), called at every step (pass
+        one that looks up the model's current schedule: a callback may replace it)
     :param lr_schedule: the learning rate alpha likewise
     :param coordinated: one head picks the scale of every joint (the actions are its choices)
     :param total_timesteps: the step count at which training ends

@@ -492,7 +492,8 @@ class NNDelayedQ(BaseAlgorithm):
         assert self.q_table is not None
         run_delayed_q_learning(
             ctx, self.q_table, self.encoder, delay=self.delay, gamma=self.gamma,
-            exploration_schedule=self.exploration_schedule, lr_schedule=self.lr_schedule,
+            # Looked up at every step: a callback may replace a schedule (AssistCurriculum's exploration boost).
+            exploration_schedule=lambda p: self.exploration_schedule(p), lr_schedule=lambda p: self.lr_schedule(p),
             coordinated=self.coordinated, total_timesteps=total_timesteps, log_interval=log_interval,
         )  # fmt: skip
         callback.on_training_end()
