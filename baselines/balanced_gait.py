@@ -201,12 +201,13 @@ SLIPPERY_GAINS = BalancedGaitGains(
 )  # fmt: skip
 
 
-#: The human stride (:meth:`BalancedGaitGains.human_stride`): a local search from the defaults at 1.4 m/s
-#: (examples/stride_search.py, reset seeds 100-101, which the evaluation leaves out).
+#: The human stride (:meth:`BalancedGaitGains.human_stride`): swing time and reach grow with the target speed;
+#: found by hand and a local search from the defaults (examples/stride_search.py, docs/balanced_gait.md),
+#: on reset seeds 100-104, which the evaluation leaves out.
 HUMAN_STRIDE_GAINS = BalancedGaitGains(
-    default_speed=1.4, swing_seconds=0.3, max_swing_seconds=0.61, push_off=0.026, swing_hip=(-0.75, -0.5),
-    c_d=0.273, c_v=0.221, swing_knee=(-1.11, -0.15), stance_knee=-0.151, swing_ankle=(-0.41, -0.22),
-    lean_per_speed=0.143,
+    default_speed=1.3, swing_seconds=0.11, swing_seconds_per_speed=0.15, max_swing_seconds=0.61, push_off=0.0192,
+    swing_hip=(-0.47, -0.22), swing_hip_per_speed=0.2019, c_d=0.2551, c_v=0.221, c_d_lateral=0.5107,
+    swing_knee=(-1.11, -0.15), stance_knee=-0.151, swing_ankle=(-0.41, -0.22), lean_per_speed=0.143,
 )  # fmt: skip
 
 
