@@ -64,9 +64,11 @@ HumanoidWalk-v1: &humanoid_v1
     pd_kd: {hip_y: 45.33, hip_x: 37.78, hip_z: 15.11, knee: 54.45, ankle_y: 14.56, ankle_x: 10.92, abdomen: 40.0, shoulder: 10.0, elbow: 6.0}
   hidden_sizes: [32, 16]
   net_inputs: 'balance'
-  imitation_fraction: 0.6
+  # 0.7 and 600: 2,100 decisions (21,000 examples) of imitation with 600 Adam steps per chunk; with 0.6 and 300 at
+  # 2,000 decisions the nets' held-out error stayed at 10-19% and they fell within 1.5 s (docs/learners_unaided.md)
+  imitation_fraction: 0.7
   imitation_chunk_size: 3000
-  imitation_gradient_steps: 300
+  imitation_gradient_steps: 600
   delay: 3
   gamma: 0.9
   q_init: [0.0, -30.0, -30.0, -30.0]

@@ -5,12 +5,11 @@ n_timesteps: 3000.0
 env_wrapper:
 - tree_agents.nn_delayed_q.make_env.wrap_commands_for_nn_delayed_q:
     controller: balanced
-    commands:
-    - target_speed: 1.0
-    - target_speed: 0.7
-    - target_speed: 1.3
-    - target_speed: 1.6
+    commands: sustainable
     decision_interval: 10
+    reward:
+      target_speed: 1.5
+      fall_penalty: 100.0
 env_kwargs:
   balance_assist: false
   control: pd
@@ -34,7 +33,6 @@ env_kwargs:
     abdomen: 40.0
     shoulder: 10.0
     elbow: 6.0
-  healthy_reward: 1.0
 n_envs: 1
 learning_rate: 0.1
 gamma: 0.9
@@ -42,11 +40,11 @@ delay: 3
 exploration_initial_eps: 0.2
 exploration_final_eps: 0.02
 exploration_fraction: 0.5
-imitation_fraction: 0.6
+imitation_fraction: 0.7
 imitation_threshold: 0.02
 imitation_learning_rate: 0.01
 imitation_chunk_size: 3000
-imitation_gradient_steps: 300
+imitation_gradient_steps: 600
 hidden_sizes:
 - 32
 - 16
@@ -54,3 +52,8 @@ phase_encoding: sincos
 net_output: target
 phase_bin_steps: 10
 net_inputs: balance
+q_init:
+- 0.0
+- -30.0
+- -30.0
+- -30.0
