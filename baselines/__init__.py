@@ -1,5 +1,5 @@
 """Baselines: a random actor, the hand-coded gait (also the neural-net agent's teacher), and
-Stable-Baselines3's DQN and PPO built from one place."""
+Stable-Baselines3's DQN, PPO and SAC built from one place."""
 
 from baselines import sb3
 from baselines.balanced_gait import BalancedGait, BalancedGaitGains

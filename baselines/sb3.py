@@ -1,5 +1,5 @@
-"""Builds Stable-Baselines3's DQN and PPO for the HumanoidWalk envs from one place, with default
-hyperparameters in ``baselines/hyperparams/{dqn,ppo}.yml`` (rl-baselines3-zoo's format: one entry per
+"""Builds Stable-Baselines3's DQN, PPO and SAC for the HumanoidWalk envs from one place, with default
+hyperparameters in ``baselines/hyperparams/{dqn,ppo,sac}.yml`` (rl-baselines3-zoo's format: one entry per
 env id, holding ``n_timesteps``, ``policy``, ``n_envs``, ``env_kwargs``, ``env_wrapper`` and the
 algorithm's own keyword arguments), so every comparison uses the same settings."""
 
@@ -13,14 +13,14 @@ from typing import Any
 
 import gymnasium as gym
 import yaml
-from stable_baselines3 import DQN, PPO
+from stable_baselines3 import DQN, PPO, SAC
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv
 
 import humanoid_walk_env  # noqa: F401  (registers the env ids)
 
-ALGOS: dict[str, type[BaseAlgorithm]] = {"dqn": DQN, "ppo": PPO}
+ALGOS: dict[str, type[BaseAlgorithm]] = {"dqn": DQN, "ppo": PPO, "sac": SAC}
 HYPERPARAMS_DIR = pathlib.Path(__file__).parent / "hyperparams"
 #: Keys of an entry that describe the run (the env, the budget), not the algorithm.
 RUN_KEYS = ("n_timesteps", "policy", "n_envs", "env_kwargs", "env_wrapper")
@@ -39,7 +39,7 @@ def _check_algo(algo: str) -> str:
 def hyperparams_path(algo: str) -> pathlib.Path:
     """The default YAML file of ``algo``.
 
-    :param algo: "dqn" or "ppo"
+    :param algo: "dqn", "ppo" or "sac"
     """
     return HYPERPARAMS_DIR / f"{_check_algo(algo)}.yml"
 
@@ -47,7 +47,7 @@ def hyperparams_path(algo: str) -> pathlib.Path:
 def load_hyperparams(algo: str, env_id: str, path: str | pathlib.Path | None = None) -> dict[str, Any]:
     """A copy of the YAML entry of ``env_id`` for ``algo``.
 
-    :param algo: "dqn" or "ppo"
+    :param algo: "dqn", "ppo" or "sac"
     :param env_id: the env id whose entry to read
     :param path: another YAML file in the same format, or None for the default one
     """
@@ -138,10 +138,11 @@ def build_model(
     tensorboard_log: str | None = None,
     verbose: int = 0,
     hyperparams_file: str | pathlib.Path | None = None,
+    entry: Mapping[str, Any] | None = None,
 ) -> BaseAlgorithm:
-    """A DQN or PPO with the YAML defaults of ``env_id``, overridden by ``overrides``.
+    """A DQN, PPO or SAC with the YAML defaults of ``env_id``, overridden by ``overrides``.
 
-    :param algo: "dqn" or "ppo"
+    :param algo: "dqn", "ppo" or "sac"
     :param env_id: the env id whose YAML entry to use
     :param env: an env to train in; None: built from the entry (``make_env``)
     :param overrides: entry keys that win over the YAML (run keys or algorithm kwargs)
@@ -149,9 +150,12 @@ def build_model(
     :param tensorboard_log: tensorboard folder, or None
     :param verbose: SB3's verbosity
     :param hyperparams_file: another YAML file, or None for the default one
+    :param entry: the entry itself instead of ``env_id``'s in the YAML (the CLI passes the one it resolved, e.g.
+        ``HumanoidWalk-v1-residual``, so that no key of ``env_id``'s entry leaks into it)
     :return: the untrained model; train it with ``model.learn(default_timesteps(...), callback=...)``
     """
-    hyperparams = {**load_hyperparams(algo, env_id, hyperparams_file), **(overrides or {})}
+    base = load_hyperparams(algo, env_id, hyperparams_file) if entry is None else dict(entry)
+    hyperparams = {**base, **(overrides or {})}
     if env is None:
         env = make_env(env_id, hyperparams, seed=seed)
     kwargs = {key: value for key, value in hyperparams.items() if key not in RUN_KEYS}
@@ -172,7 +176,7 @@ def build_model(
 def default_timesteps(algo: str, env_id: str = "HumanoidWalk-v0", hyperparams_file: str | None = None) -> int:
     """The entry's ``n_timesteps`` (agent decisions, not control steps).
 
-    :param algo: "dqn" or "ppo"
+    :param algo: "dqn", "ppo" or "sac"
     :param env_id: the env id whose YAML entry to read
     :param hyperparams_file: another YAML file, or None for the default one
     """

@@ -99,6 +99,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     enjoy.add_argument("--seed", type=int, default=0)
     enjoy.add_argument(
+        "--load-best",
+        action="store_true",
+        help="play best_model.zip (with best_vecnormalize.pkl), the model an evaluation kept, instead of <env>.zip",
+    )
+    enjoy.add_argument(
         "--env-kwargs",
         nargs="+",
         metavar="KEY:VALUE",
@@ -150,9 +155,27 @@ def build_parser() -> argparse.ArgumentParser:
     comp.add_argument(
         "--demo",
         action="store_true",
-        help="preset of `make demo`: tree-q, dqn, random and hand-coded on HumanoidWalk-v0 (aid on), 2 seeds x "
-        "40000 control steps, then a GIF of tree-q walking (about 5 minutes on 2 cores)",
+        help="preset of `make demo`: on HumanoidWalk-v1 with no aid, BalancedGait, a short residual-PPO training over "
+        "it (2 seeds) and the shipped residual-PPO walker on the same seeds, then a GIF of it (about 5 minutes on "
+        "2 cores)",
     )
+    comp.add_argument(
+        "--yaml-entry",
+        nargs="+",
+        default=None,
+        metavar="ALGO:ENTRY",
+        help="an agent's YAML entry instead of the env id's; {env} stands for the env id, e.g. "
+        "ppo:{env}-residual (PPO's residual over BalancedGait on each v1 ground)",
+    )
+    comp.add_argument(
+        "--pretrained",
+        nargs="+",
+        default=None,
+        metavar="ALGO",
+        help="also play these agents' shipped walkers (the latest <folder>/<algo>/<env>_<n>, not trained here) "
+        "on the fixed policies' seeds, e.g. ppo",
+    )
+    comp.add_argument("--pretrained-folder", default="pretrained", help="the shipped walkers' folder")
     add_queue_arguments(comp)  # --storage/--study-name: the runs shared through an Optuna study
     add_tune_parser(sub)
     add_ladder_parser(sub)
@@ -242,10 +265,14 @@ def _enjoy(args: argparse.Namespace) -> int:
         seed=args.seed,
         env_kwargs=parse_key_values(args.env_kwargs, "--env-kwargs"),
         gait_cycle=args.gait_cycle,
+        load_best=args.load_best,
     )
     for k, r in enumerate(results):
         end = "fell" if r.fell else "time limit"
-        print(f"episode {k}: distance {r.distance:.2f} m, velocity {r.velocity:.2f} m/s, {r.length} steps ({end})")
+        print(
+            f"episode {k}: distance {r.distance:.2f} m, velocity {r.velocity:.2f} m/s, {r.length} steps ({end}), "
+            f"{r.aid}"
+        )
         if r.gait is not None:
             print(f"  gait: {r.gait.describe()}")
     if args.video:
@@ -280,11 +307,18 @@ def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
         env_kwargs=parse_key_values(args.env_kwargs, "--env-kwargs"),
         command="humanoid-walk " + shlex.join(argv),
         ladder_levels=_ladder_levels(args.ladder_levels, base.ladder_levels),
+        yaml_entries=_yaml_entries(args.yaml_entry) if args.yaml_entry is not None else dict(base.yaml_entries),
+        pretrained=list(args.pretrained) if args.pretrained is not None else list(base.pretrained),
+        pretrained_folder=args.pretrained_folder,
+        fixed_control_steps=base.fixed_control_steps if args.n_timesteps is None else None,
     )
     if config.control_steps < 1:
         raise UsageError(f"-n/--n-timesteps: must be >= 1 control step, got {config.control_steps}")
     if args.storage is not None:
         from humanoid_walk_cli.compare.queue import compare_on_study
+
+        if config.pretrained:
+            raise UsageError("--pretrained: not with --storage (a shared study queues training runs only)")
 
         return compare_on_study(config, args.storage, args.study_name, args.heartbeat)
     code = compare(config)
@@ -320,6 +354,21 @@ def _compare_robustness(config: Any, preset: str) -> None:
     print(f"compare: wrote {', '.join(str(p) for p in written)}")
 
 
+def _yaml_entries(given: list[str]) -> dict[str, str]:
+    """``["ppo:{env}-residual"]`` -> ``{"ppo": "{env}-residual"}`` (the entry kept as typed, not parsed as YAML).
+
+    :param given: the ``--yaml-entry`` words
+    :raises UsageError: a word without ``ALGO:ENTRY``
+    """
+    out = {}
+    for item in given:
+        algo, sep, entry = item.partition(":")
+        if not sep or not algo or not entry:
+            raise UsageError(f"--yaml-entry: expected ALGO:ENTRY (e.g. ppo:{{env}}-residual), got {item!r}")
+        out[algo] = entry
+    return out
+
+
 def _ladder_levels(given: list[str] | None, default: Sequence[float]) -> list[float]:
     from humanoid_walk_cli.ladder import check_levels
 
@@ -331,18 +380,23 @@ def _ladder_levels(given: list[str] | None, default: Sequence[float]) -> list[fl
 
 
 def _demo_gif(config: Any) -> None:
-    """The demo's clip: the first seed of ``DEMO_GIF_ALGO`` walking greedily, as ``enjoy --video`` films it."""
+    """The demo's clip: the shipped ``DEMO_GIF_ALGO`` walker (else the first trained seed of it) walking
+    greedily, as ``enjoy --video`` films it."""
     from humanoid_walk_cli.compare.run import DEMO_GIF_ALGO
     from humanoid_walk_cli.enjoy import watch
 
-    if DEMO_GIF_ALGO not in config.algos:
+    env_id = config.envs[0]  # one clip: the first ground's
+    if DEMO_GIF_ALGO in config.pretrained:
+        folder, exp_id, what = config.pretrained_folder, 0, f"the shipped {DEMO_GIF_ALGO} walker"
+    elif DEMO_GIF_ALGO in config.algos:
+        folder, exp_id, what = f"{config.out}/logs", 1, f"{DEMO_GIF_ALGO} seed 0"
+    else:
         return
     gif = f"{config.out}/{DEMO_GIF_ALGO.replace('-', '_')}_walk.gif"
-    env_id = config.envs[0]  # one clip: the first ground's
-    (result,) = watch(f"{config.out}/logs", DEMO_GIF_ALGO, env_id, exp_id=1, video=gif, seed=0)
+    (result,) = watch(folder, DEMO_GIF_ALGO, env_id, exp_id=exp_id, video=gif, seed=0)
     print(
-        f"compare: {gif}: {DEMO_GIF_ALGO} seed 0 on {env_id}, greedy, {result.velocity:.2f} m/s over "
-        f"{result.length} control steps (the GIF shows its first seconds)"
+        f"compare: {gif}: {what} on {env_id}, greedy, no aid, {result.distance:.1f} m at {result.velocity:.2f} m/s "
+        f"over {result.length} control steps (the GIF shows its first seconds)"
     )
 
 

@@ -48,6 +48,8 @@ class AlgoSpec:
     :param presets: ``module:NAME`` of a mapping preset name -> settings, which ``--hyperparams
         preset:NAME`` applies over the YAML entry (the other ``--hyperparams`` keys win over it)
     :param env_ids: the env ids it can act in (None: every one); ``compare`` skips the others
+    :param load_kwargs: keyword arguments of ``load`` (an off-policy learner played needs no replay buffer:
+        ``buffer_size`` 1, as rl-zoo3's ``enjoy`` loads it)
     """
 
     name: str
@@ -59,6 +61,7 @@ class AlgoSpec:
     algo_class: str | None = None
     presets: str | None = None
     env_ids: tuple[str, ...] | None = None
+    load_kwargs: tuple[tuple[str, Any], ...] = ()
 
     def with_preset(self, overrides: dict[str, Any]) -> dict[str, Any]:
         """``overrides`` with a ``preset`` key replaced by the preset's settings (the others win).
@@ -101,7 +104,7 @@ class AlgoSpec:
             raise UsageError(f"--algo: {self.name} has no saved model to load")
         module_name, _, class_name = self.algo_class.rpartition(".")
         cls = getattr(importlib.import_module(module_name), class_name)
-        return cls.load(path, env=venv, device="cpu")
+        return cls.load(path, env=venv, device="cpu", **dict(self.load_kwargs))
 
 
 def _random(venv: VecEnv, settings: RunSettings, seed: int | None, tb: str | None) -> Agent:
@@ -155,8 +158,16 @@ def _baselines_sb3(algo: str) -> Builder:
         if settings.policy is not None:
             overrides["policy"] = settings.policy
         try:
+            # entry={}: the settings are the resolved YAML entry already (e.g. HumanoidWalk-v1-residual), so the
+            # env id's own entry must not fill in what they leave to SB3's defaults.
             return sb3.build_model(
-                algo, settings.env_id or "HumanoidWalk-v0", env=venv, overrides=overrides, seed=seed, tensorboard_log=tb
+                algo,
+                settings.env_id or "HumanoidWalk-v0",
+                env=venv,
+                overrides=overrides,
+                seed=seed,
+                tensorboard_log=tb,
+                entry={},
             )
         except ValueError as error:
             raise UsageError(f"--hyperparams: {error}") from error
@@ -205,6 +216,16 @@ ALGOS: dict[str, AlgoSpec] = {
             True,
             _baselines_sb3("ppo"),
             "stable_baselines3.PPO",
+        ),
+        AlgoSpec(
+            "sac",
+            "SAC",
+            ("baselines", "sac.yml"),
+            None,
+            True,
+            _baselines_sb3("sac"),
+            "stable_baselines3.SAC",
+            load_kwargs=(("buffer_size", 1),),
         ),
         AlgoSpec(
             "nn-delayed-q",

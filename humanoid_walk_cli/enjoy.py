@@ -8,7 +8,7 @@ import pathlib
 import shutil
 import tempfile
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
@@ -18,6 +18,7 @@ import yaml
 from humanoid_walk_cli.algos import AlgoSpec, get_algo
 from humanoid_walk_cli.envs import check_env_id, make_env, normalise_env_kwargs
 from humanoid_walk_cli.hyperparams import RunSettings
+from humanoid_walk_cli.normalize import BEST_VECNORMALIZE_FILE, NormalizedObservations, stats_path, used_normalize
 from humanoid_walk_cli.parsing import UsageError
 
 if TYPE_CHECKING:
@@ -35,6 +36,7 @@ class EpisodeResult:
     :param length: control steps
     :param fell: True if it ended in a fall
     :param gait: the episode's gait parameters (``gait.describe()`` for a line)
+    :param aid: the balance aid it walked with: ``no aid`` or ``aid kp <kp>``
     """
 
     distance: float
@@ -42,6 +44,7 @@ class EpisodeResult:
     length: int
     fell: bool
     gait: GaitParameters | None = None
+    aid: str = "n/a"
 
 
 class _JointRecorder(gym.Wrapper):
@@ -97,25 +100,59 @@ def read_config(run_dir: pathlib.Path, env_id: str) -> dict[str, Any]:
     return yaml.safe_load(path.read_text()) or {}
 
 
-def load_agent(spec: AlgoSpec, run_dir: pathlib.Path, env_id: str, config: dict[str, Any], env: gym.Env) -> Any:
+def model_files(run_dir: pathlib.Path, env_id: str, best: bool = False) -> tuple[pathlib.Path, pathlib.Path]:
+    """The model zip and its VecNormalize statistics: ``<env>.zip`` and ``<env>/vecnormalize.pkl``, or with
+    ``best`` ``best_model.zip`` and ``best_vecnormalize.pkl`` (``<env>/vecnormalize.pkl`` where a run kept
+    no statistics of its best model).
+
+    :param run_dir: the run folder
+    :param env_id: the env id
+    :param best: the best model an evaluation kept instead of the last
+    """
+    if not best:
+        return run_dir / f"{env_id}.zip", stats_path(run_dir, env_id)
+    stats = run_dir / BEST_VECNORMALIZE_FILE
+    return run_dir / "best_model.zip", stats if stats.exists() else stats_path(run_dir, env_id)
+
+
+def load_agent(
+    spec: AlgoSpec, run_dir: pathlib.Path, env_id: str, config: dict[str, Any], env: Any, best: bool = False
+) -> Any:
     """The saved learner, or the fixed policy rebuilt from its config.
 
     :param spec: the agent
     :param run_dir: the run folder
     :param env_id: the env id
     :param config: the run's config
-    :param env: the env to act in
+    :param env: the env to act in (for a run trained with ``normalize``: with its statistics loaded,
+        :func:`normalized` or ``normalize.maybe_load``)
+    :param best: load ``best_model.zip`` instead of ``<env>.zip``
     """
     if not spec.learner:
         fixed = {k: v for k, v in config.items() if k not in _RUN_KEYS}
         return spec.build(env, RunSettings(algo_kwargs=fixed, env_id=env_id), None, None)  # type: ignore[arg-type]
-    model = run_dir / f"{env_id}.zip"
+    model, _ = model_files(run_dir, env_id, best)
     if not model.exists():
-        raise UsageError(f"-f/--folder: no saved model {model}")
+        raise UsageError(f"-f/--folder: no saved model {model}" + (" (--load-best: none kept)" if best else ""))
     return spec.load(str(model), env)  # type: ignore[arg-type]
 
 
-_RUN_KEYS = ("algo", "env_id", "policy", "n_timesteps", "env_wrapper", "env_kwargs", "n_envs")
+def normalized(env: gym.Env, run_dir: pathlib.Path, env_id: str, config: dict[str, Any], best: bool = False) -> gym.Env:
+    """One env as the run's learner saw it: its observations scaled by the saved VecNormalize statistics
+    (frozen) when the run trained with ``normalize``, else ``env`` itself.
+
+    :param env: the env to play in
+    :param run_dir: the run folder
+    :param env_id: the env id
+    :param config: the run's config
+    :param best: the statistics of ``best_model.zip``
+    """
+    if not used_normalize(config):
+        return env
+    return NormalizedObservations(env, model_files(run_dir, env_id, best)[1])
+
+
+_RUN_KEYS = ("algo", "env_id", "policy", "n_timesteps", "env_wrapper", "env_kwargs", "n_envs", "normalize", "seed")
 
 
 def watch(
@@ -129,6 +166,7 @@ def watch(
     seed: int | None = 0,
     env_kwargs: Mapping[str, Any] | None = None,
     gait_cycle: str | None = None,
+    load_best: bool = False,
 ) -> list[EpisodeResult]:
     """Run the saved agent for ``episodes`` episodes.
 
@@ -144,6 +182,7 @@ def watch(
     :param env_kwargs: env arguments that win over the ones the run was trained with (``--env-kwargs``,
         train's syntax: e.g. another aid level or ground friction)
     :param gait_cycle: draw the episodes' gait cycle into this PNG path, or None
+    :param load_best: play ``best_model.zip`` (with ``best_vecnormalize.pkl``) instead of ``<env>.zip``
     :return: one result per episode
     """
     spec = get_algo(algo)
@@ -194,8 +233,13 @@ def watch(
     aid = f"aid kp {base.assist_kp:g}" if getattr(base, "balance_assist", False) else "no aid"
     print(f"enjoy: {spec.label} on {env_id} ({aid})", flush=True)  # the console names the aid level
     try:
-        agent = load_agent(spec, run_dir, env_id, config, env)
-        results = [_episode(agent, env, deterministic, None if seed is None else seed + k) for k in range(episodes)]
+        if spec.learner:
+            env = normalized(env, run_dir, env_id, config, load_best)
+        agent = load_agent(spec, run_dir, env_id, config, env, load_best)
+        results = [
+            replace(_episode(agent, env, deterministic, None if seed is None else seed + k), aid=aid)
+            for k in range(episodes)
+        ]
     finally:
         env.close()  # closes the recorder too, which writes the mp4
     if video_dir is not None and video is not None:

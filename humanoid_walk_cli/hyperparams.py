@@ -10,6 +10,7 @@ from typing import Any
 
 import yaml
 
+from humanoid_walk_cli.normalize import normalize_kwargs
 from humanoid_walk_cli.parsing import UsageError
 
 
@@ -26,6 +27,10 @@ class RunSettings:
     :param env_id: the env id the entry is for (some builders read their own YAML defaults by it)
     :param assist_curriculum: keyword arguments of ``AssistCurriculum`` (the entry's ``assist_curriculum``),
         or None for a fixed aid
+    :param normalize: ``VecNormalize`` keyword arguments (the entry's ``normalize``, rl-zoo3's key), or None
+    :param normalize_entry: the entry's ``normalize`` as written (saved in ``config.yml``, as rl-zoo3 saves it)
+    :param callback: the entry's ``callback`` (rl-zoo3's: ``pkg.Class``, ``{pkg.Class: {kwargs}}`` or a list of
+        them), or None
     """
 
     n_timesteps: float | None = None
@@ -36,6 +41,9 @@ class RunSettings:
     algo_kwargs: dict[str, Any] = field(default_factory=dict)
     env_id: str | None = None
     assist_curriculum: dict[str, Any] | None = None
+    normalize: dict[str, Any] | None = None
+    normalize_entry: Any = None
+    callback: Any = None
 
 
 def read_entry(path: pathlib.Path | None, env_id: str) -> dict[str, Any]:
@@ -71,8 +79,13 @@ def settings(entry: Mapping[str, Any], overrides: Mapping[str, Any]) -> RunSetti
         curriculum = {}
     if curriculum is not None and curriculum is not False and not isinstance(curriculum, Mapping):
         raise UsageError(f"--hyperparams: assist_curriculum must be a mapping or true/false, got {curriculum!r}")
+    normalize_entry = merged.pop("normalize", None)
+    normalize = normalize_kwargs(normalize_entry, merged.get("gamma"))
+    callback = merged.pop("callback", None)
+    if callback is not None:
+        callback_chain(callback)  # a malformed entry is refused before any env is built
     # rl-zoo3 keys this CLI does not apply: say so rather than pass them to the algorithm.
-    for unsupported in ("normalize", "frame_stack", "callback", "vec_env_wrapper"):
+    for unsupported in ("frame_stack", "vec_env_wrapper"):
         if unsupported in merged:
             raise UsageError(f"--hyperparams: {unsupported!r} is not supported by humanoid-walk")
     return RunSettings(
@@ -83,4 +96,30 @@ def settings(entry: Mapping[str, Any], overrides: Mapping[str, Any]) -> RunSetti
         n_envs=None if n_envs is None else int(n_envs),
         algo_kwargs=merged,
         assist_curriculum=dict(curriculum) if isinstance(curriculum, Mapping) else None,
+        normalize=normalize,
+        normalize_entry=normalize_entry if normalize is not None else None,
+        callback=callback,
     )
+
+
+def callback_chain(spec: Any) -> list[tuple[str, dict[str, Any]]]:
+    """The callbacks of an rl-zoo3 ``callback`` entry as (dotted path, keyword arguments), in order.
+
+    :param spec: ``"pkg.Class"``, ``{"pkg.Class": {kwargs}}`` or a list of those
+    :raises UsageError: any other form
+    """
+    items = [spec] if isinstance(spec, (str, Mapping)) else spec
+    if not isinstance(items, list):
+        raise UsageError(f"callback: expected 'pkg.Class', {{'pkg.Class': {{...}}}} or a list of them, got {spec!r}")
+    chain: list[tuple[str, dict[str, Any]]] = []
+    for item in items:
+        if isinstance(item, str) and "." in item:
+            chain.append((item, {}))
+        elif isinstance(item, Mapping) and len(item) == 1:
+            ((path, kwargs),) = item.items()
+            if not isinstance(path, str) or "." not in path or not isinstance(kwargs or {}, Mapping):
+                raise UsageError(f"callback: expected {{'pkg.Class': {{kwargs}}}}, got {item!r}")
+            chain.append((path, dict(kwargs or {})))
+        else:
+            raise UsageError(f"callback: expected 'pkg.Class' or {{'pkg.Class': {{...}}}}, got {item!r}")
+    return chain

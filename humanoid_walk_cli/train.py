@@ -16,7 +16,8 @@ import yaml
 
 from humanoid_walk_cli.algos import AlgoSpec, get_algo
 from humanoid_walk_cli.envs import check_env_id, decision_interval, make_vec_env, normalise_env_kwargs
-from humanoid_walk_cli.hyperparams import RunSettings, read_entry, settings
+from humanoid_walk_cli.hyperparams import RunSettings, callback_chain, read_entry, settings
+from humanoid_walk_cli.normalize import load_for_eval, stats_path, wrap_for_training
 from humanoid_walk_cli.parsing import UsageError
 from humanoid_walk_cli.records import (
     INTERVALS_FILE,
@@ -146,6 +147,12 @@ def prepare(config: TrainConfig) -> PreparedRun:
         make_curriculum(run_settings.assist_curriculum)  # bad settings are refused before any env is built
         if not env_kwargs.get("balance_assist", False):
             raise UsageError("--assist-curriculum: needs the aid to lower (--env-kwargs balance_assist:true)")
+    if run_settings.callback is not None:
+        if not spec.learner:
+            raise UsageError(f"--hyperparams: callback: {spec.name} is a fixed policy and does not train")
+        make_callbacks(run_settings.callback)  # bad names or arguments are refused before any env is built
+    if run_settings.normalize is not None and not spec.learner:
+        raise UsageError(f"--hyperparams: normalize: {spec.name} is a fixed policy; it acts on the raw observation")
     from stable_baselines3.common.utils import get_latest_run_id
 
     algo_dir = pathlib.Path(config.log_folder) / spec.name
@@ -217,6 +224,9 @@ def _write_config(run: PreparedRun) -> None:
         "env_kwargs": run.env_kwargs,
         "n_envs": run.settings.n_envs,
         **({"assist_curriculum": run.settings.assist_curriculum} if run.settings.assist_curriculum is not None else {}),
+        # rl-zoo3's key, as written: enjoy, compare and ladder load <env>/vecnormalize.pkl when it is set.
+        **({"normalize": run.settings.normalize_entry} if run.settings.normalize is not None else {}),
+        **({"callback": run.settings.callback} if run.settings.callback is not None else {}),
         **run.settings.algo_kwargs,
     }
     (config_dir / "config.yml").write_text(yaml.safe_dump(used, sort_keys=False))
@@ -281,7 +291,10 @@ def execute(
     run.run_dir.mkdir(parents=True, exist_ok=True)
     _write_config(run)
     n_envs = int(run.settings.n_envs or 1)
-    venv = ProgressVecEnv(build_venv(run, n_envs, config.seed, monitor=True), report, should_stop)
+    progress = ProgressVecEnv(build_venv(run, n_envs, config.seed, monitor=True), report, should_stop)
+    venv: Any = progress
+    if run.settings.normalize is not None:
+        venv = wrap_for_training(progress, run.settings.normalize)
     interval = decision_interval(venv)
     agent_steps = _budget(run, interval)
     tb_root = None if config.tensorboard_log is None else str(pathlib.Path(config.tensorboard_log) / config.env_id)
@@ -301,9 +314,12 @@ def execute(
                 kwargs = {"save_path": str(run.run_dir / "curriculum"), **run.settings.assist_curriculum}
                 curriculum = make_curriculum(kwargs)
                 callbacks.append(curriculum)
+            callbacks += make_callbacks(run.settings.callback)
             if config.save_freq > 0:
+                # With VecNormalize, each checkpoint keeps its statistics too (rl_model_vecnormalize_<n>_steps.pkl).
+                every = max(config.save_freq // n_envs, 1)
                 callbacks.append(
-                    CheckpointCallback(max(config.save_freq // n_envs, 1), str(run.run_dir), name_prefix="rl_model")
+                    CheckpointCallback(every, str(run.run_dir), name_prefix="rl_model", save_vecnormalize=True)
                 )
             try:
                 # Inside the try: a Ctrl-C right after the "training" notice still saves the model.
@@ -315,6 +331,9 @@ def execute(
             metrics = callback.metrics
             model_path = str(run.run_dir / f"{config.env_id}.zip")
             agent.save(model_path)  # type: ignore[attr-defined]
+            if run.settings.normalize is not None:
+                # The running statistics the policy was trained on, where rl-zoo3 keeps them.
+                venv.save(str(stats_path(run.run_dir, config.env_id)))
         else:
             per_env = max(1, math.ceil(agent_steps * interval / n_envs))
             log_dir = None if tb_root is None else _tb_run_dir(tb_root, tb_name)
@@ -326,7 +345,7 @@ def execute(
                 interrupted = True
     finally:
         wall_time = time.perf_counter() - start
-        venv.flush()
+        progress.flush()
         venv.close()
     reached = _curriculum_result(curriculum)
     if reached is not None:
@@ -343,7 +362,7 @@ def execute(
         algo=spec.name,
         env_id=config.env_id,
         seed=config.seed,
-        control_steps=venv.control_steps,
+        control_steps=progress.control_steps,
         agent_steps=agent_steps,
         wall_time=wall_time,
         interrupted=interrupted,
@@ -381,7 +400,8 @@ def evaluate(
     seed = None if run.config.seed is None else run.config.seed + 10_000
     # As many envs as in training: SB3's set_env refuses any other number.
     n_envs = int(run.settings.n_envs or 1)
-    venv = ProgressVecEnv(build_venv(run, n_envs, seed, monitor=False), report, should_stop)
+    progress = ProgressVecEnv(build_venv(run, n_envs, seed, monitor=False), report, should_stop)
+    venv = played_venv(run, progress)
     if assist_kp is not None:
         venv.env_method("set_assist", assist_kp, assist_kp / 10.0)
     if run.spec.learner:
@@ -393,9 +413,43 @@ def evaluate(
     except (KeyboardInterrupt, StopRequested):
         return None
     finally:
-        venv.flush()
+        progress.flush()
         venv.close()
     return summary_dict(metrics.summary())
+
+
+def played_venv(run: PreparedRun, venv: VecEnv) -> VecEnv:
+    """``venv`` as the trained learner plays it: with the run's saved VecNormalize statistics, frozen,
+    when it trained with ``normalize`` (else ``venv`` itself).
+
+    :param run: the prepared run (trained and saved)
+    :param venv: a fresh VecEnv of the run
+    """
+    if run.settings.normalize is None or not run.spec.learner:
+        return venv
+    return load_for_eval(venv, stats_path(run.run_dir, run.config.env_id))
+
+
+def make_callbacks(spec: Any) -> list[Any]:
+    """The SB3 callbacks of an rl-zoo3 ``callback`` entry (e.g. ``baselines.residual_schedule.ResidualScaleSchedule``).
+
+    :param spec: the entry's ``callback``, or None
+    :raises UsageError: a name that cannot be imported, or arguments the class rejects
+    """
+    import importlib
+
+    out = []
+    for path, kwargs in callback_chain(spec) if spec is not None else []:
+        module_name, _, name = path.rpartition(".")
+        try:
+            cls = getattr(importlib.import_module(module_name), name)
+        except (ImportError, AttributeError, ValueError) as error:
+            raise UsageError(f"callback: cannot import {path!r} ({error})") from error
+        try:
+            out.append(cls(**kwargs))
+        except (TypeError, ValueError) as error:
+            raise UsageError(f"callback: {path} rejects {kwargs}: {error}") from error
+    return out
 
 
 def _curriculum_result(curriculum: Any) -> dict[str, Any] | None:
@@ -442,7 +496,8 @@ def ladder_after_training(
     seed = 20_000 if run.config.seed is None else run.config.seed + 20_000
     n_envs = int(run.settings.n_envs or 1)
     aided = replace(run, env_kwargs={**run.env_kwargs, "balance_assist": True})  # every level settable
-    venv = ProgressVecEnv(build_venv(aided, n_envs, seed, monitor=False), report, should_stop)
+    progress = ProgressVecEnv(build_venv(aided, n_envs, seed, monitor=False), report, should_stop)
+    venv = played_venv(run, progress)
     prepare = agent.set_env if run.spec.learner else None
     try:
         ladder = run_ladder(
@@ -451,6 +506,6 @@ def ladder_after_training(
     except (KeyboardInterrupt, StopRequested):
         return None
     finally:
-        venv.flush()
+        progress.flush()
         venv.close()
     return ladder.to_dict()

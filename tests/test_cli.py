@@ -207,7 +207,12 @@ def test_ctrl_c_or_kill_in_compare_keeps_each_running_model(tmp_path: pathlib.Pa
 @pytest.mark.parametrize(
     ("args", "names"),
     [
-        (["train", "--algo", "sac"], ["--algo", "sac", "tree-q"]),
+        (["train", "--algo", "td3"], ["--algo", "td3", "tree-q", "sac"]),
+        (["train", "--algo", "ppo", "--hyperparams", "normalize:maybe"], ["normalize", "maybe"]),
+        (["compare", "--algos", "ppo", "--yaml-entry", "ppo"], ["--yaml-entry", "ALGO:ENTRY"]),
+        (["compare", "--algos", "ppo", "--yaml-entry", "dqn:x"], ["--yaml-entry", "dqn"]),
+        (["compare", "--algos", "ppo", "--pretrained", "random"], ["--pretrained", "fixed policy"]),
+        (["compare", "--envs", "HumanoidWalk-v1", "--pretrained", "sac"], ["--pretrained", "no shipped sac"]),
         (["train", "--algo", "random", "--env", "Walker2d-v4"], ["--env", "Walker2d-v4", "HumanoidWalk-v0"]),
         (["train", "--algo", "random", "-n", "-5"], ["-n", "-5"]),
         (["train", "--algo", "random", "--env-kwargs", "friction=0.1"], ["--env-kwargs", "key:value"]),
@@ -281,11 +286,18 @@ def test_demo_and_quick_are_exclusive_presets(tmp_path: pathlib.Path) -> None:
     assert done.returncode == 2 and "--quick and --demo" in done.stderr
 
 
-def test_demo_preset_runs_the_learners_on_two_seeds_and_the_fixed_policies_once() -> None:
-    from humanoid_walk_cli.compare.run import DEMO, CompareConfig, runs_of
+def test_demo_preset_is_the_unaided_v1_headline() -> None:
+    from humanoid_walk_cli.compare.run import DEMO, DEMO_GIF_ALGO, CompareConfig, runs_of, shipped_plays
 
-    runs = [(r.config.algo, r.config.seed, r.config.control_steps) for r in runs_of(CompareConfig(**DEMO))]
+    config = CompareConfig(**{**DEMO, "pretrained_folder": str(pathlib.Path(__file__).parent.parent / "pretrained")})
+    runs = [(r.config.algo, r.config.seed, r.config.control_steps, r.config.yaml_entry) for r in runs_of(config)]
     assert sorted(runs) == sorted(
-        [("tree-q", 0, 40_000), ("tree-q", 1, 40_000), ("dqn", 0, 40_000), ("dqn", 1, 40_000),
-         ("random", 0, 40_000), ("hand-coded", 0, 40_000)]
+        [("ppo", 0, 24_000, "HumanoidWalk-v1-residual"), ("ppo", 1, 24_000, "HumanoidWalk-v1-residual"),
+         ("balanced-gait", 0, 6_000, None), ("balanced-gait", 1, 6_000, None)]
     )  # fmt: skip
+    assert all(not r.env_kwargs["balance_assist"] for r in runs_of(config))  # no aid anywhere
+    # The shipped residual PPO is played on BalancedGait's seeds, and filmed.
+    assert [(p.algo, p.env_id, p.seed) for p in shipped_plays(config)] == [
+        ("ppo", "HumanoidWalk-v1", 0), ("ppo", "HumanoidWalk-v1", 1)
+    ]  # fmt: skip
+    assert DEMO_GIF_ALGO in config.pretrained

@@ -62,3 +62,56 @@ HumanoidWalk-v1: &humanoid_v1
 
 HumanoidWalkSlippery-v1:
   <<: *humanoid_v1
+
+# A residual over BalancedGait with no aid (issue 18; examples/residual_learning_curve.py's settings):
+# `humanoid-walk train --algo ppo --env HumanoidWalk-v1 --yaml-entry HumanoidWalk-v1-residual`.
+# The env action is clip(BalancedGait's action + 0.15 x residual) (baselines.residual.wrap_residual: the
+# observation gets BalancedGait's phase appended), the reward WalkingReward's speed tracking at 1.5 m/s with a
+# fall penalty of 5, VecNormalize on the observations only (rl-zoo3's normalize key; its statistics are saved as
+# <run>/<env>/vecnormalize.pkl and loaded by enjoy, compare and ladder). SB3's PPO defaults but n_steps 1024,
+# batch_size 256, n_epochs 5, [64, 64] and log_std_init -1, over 2 envs. env_kwargs are BalancedGait.env_kwargs()
+# (control="pd" with its servo gains, no aid), the same on both grounds (BalancedGait picks its slippery gains
+# from the friction itself).
+HumanoidWalk-v1-residual: &residual
+  n_timesteps: !!float 3e5
+  policy: 'MlpPolicy'
+  n_envs: 2
+  env_kwargs:
+    balance_assist: false
+    control: pd
+    pd_kp: {hip_y: 680.0, hip_x: 528.9, hip_z: 226.7, knee: 871.2, ankle_y: 218.4, ankle_x: 145.6, abdomen: 600.0, shoulder: 100.0, elbow: 60.0}
+    pd_kd: {hip_y: 45.33, hip_x: 37.78, hip_z: 15.11, knee: 54.45, ankle_y: 14.56, ankle_x: 10.92, abdomen: 40.0, shoulder: 10.0, elbow: 6.0}
+  env_wrapper:
+    - baselines.residual.wrap_residual:
+        scale: 0.15
+        smoothing: 0.0
+        reward: {target_speed: 1.5, fall_penalty: 5.0, energy_weight: 0.0}
+  normalize: {norm_obs: true, norm_reward: false}
+  n_steps: 1024
+  batch_size: 256
+  n_epochs: 5
+  learning_rate: !!float 3e-4
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  policy_kwargs:
+    net_arch: [64, 64]
+    log_std_init: -1.0
+
+# The slippery ground (friction 0.1): the reward's target is 0.8 m/s (BalancedGait alone walks 0.30-0.34 there).
+HumanoidWalkSlippery-v1-residual:
+  <<: *residual
+  env_wrapper:
+    - baselines.residual.wrap_residual:
+        scale: 0.15
+        smoothing: 0.0
+        reward: {target_speed: 0.8, fall_penalty: 5.0, energy_weight: 0.0}
+
+# The same with the residual's reach ramped from 0.05 to 0.15 over the first half of training
+# (baselines.residual_schedule.ResidualScaleSchedule, an SB3 callback named by rl-zoo3's callback key).
+# Not measured yet against the fixed 0.15.
+HumanoidWalk-v1-residual-ramp:
+  <<: *residual
+  callback:
+    - baselines.residual_schedule.ResidualScaleSchedule: {start: 0.05, end: 0.15, fraction: 0.5}

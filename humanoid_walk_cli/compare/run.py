@@ -44,6 +44,13 @@ class CompareConfig:
     :param save_freq: agent steps between checkpoints of the learners (<= 0: only the final save)
     :param command: the command line, written into results.md
     :param ladder_levels: the aid ladder's kp levels each trained agent is evaluated at (empty: none)
+    :param yaml_entries: algo -> the YAML entry its runs use instead of the env id's; ``{env}`` in it stands for
+        the env id (``{"ppo": "{env}-residual"}``: PPO's residual over BalancedGait on each v1 ground)
+    :param pretrained: algos whose shipped walker (``<pretrained_folder>/<algo>/<env>_<n>/``, the latest) is
+        played beside the trained agents on every ground that has one, from the fixed policies' seeds
+    :param pretrained_folder: the folder of shipped walkers
+    :param fixed_control_steps: the fixed policies' budget (they learn nothing: a shorter run shows their level);
+        None: ``control_steps``
     """
 
     envs: Sequence[str] = COMPARE_ENV_IDS
@@ -59,6 +66,10 @@ class CompareConfig:
     save_freq: int = 10_000
     command: str = ""
     ladder_levels: Sequence[float] = DEFAULT_LEVELS
+    yaml_entries: dict[str, str] = field(default_factory=dict)
+    pretrained: Sequence[str] = ()
+    pretrained_folder: str = "pretrained"
+    fixed_control_steps: int | None = None
 
 
 #: ``--quick``: every agent on both grounds, 2 seeds, 2,000 control steps (33 s simulated) per run.
@@ -70,24 +81,27 @@ QUICK = {
     "ladder_levels": QUICK_LEVELS,
 }
 
-#: ``--demo`` (``make demo``): what fits in about 5 minutes on 2 cores and still shows learning: tree Q
-#: from the random actor's level to a walk, beside the random actor, the hand-coded gait and DQN on the
-#: same budget, one ground, the balance aid on (kp 1500, the YAML entries'). Left out: the slippery
-#: ground, PPO, NN + delayed Q, the third seed and the aid ladder: ``compare --algos all --seeds 3 -n 40000``
-#: has them.
+#: ``--demo`` (``make demo``): the unaided v1 headline in about 5 minutes on 2 cores: BalancedGait (the hand-made
+#: controller, no aid), a short residual-PPO training over it (ppo.yml's HumanoidWalk-v1-residual: its learning
+#: curve, 2 seeds), and the shipped residual-PPO walker (pretrained/ppo/HumanoidWalk-v1_<n>, trained for longer)
+#: played beside BalancedGait on the same reset seeds. Left out: the slippery ground, the other learners, the
+#: aided v0 comparison (``compare`` without ``--demo``) and the aid ladder.
 DEMO = {
-    "envs": ("HumanoidWalk-v0",),
-    "algos": ("tree-q", "dqn", "random", "hand-coded"),
+    "envs": ("HumanoidWalk-v1",),
+    "algos": ("balanced-gait", "ppo"),
+    "yaml_entries": {"ppo": "{env}-residual"},
+    "pretrained": ("ppo",),
     "seeds": 2,
-    "fixed_seeds": 1,  # random and the gait learn nothing: one run each shows their level
-    "control_steps": 40_000,
+    "fixed_seeds": 2,  # BalancedGait and the shipped walker on the same 2 reset seeds
+    "control_steps": 24_000,
+    "fixed_control_steps": 6_000,  # BalancedGait learns nothing: 100 s of walking shows its level
     "interval_seconds": 10.0,
     "eval_steps": 1000,
     "out": "results/demo",
-    "ladder_levels": (),  # the aid ladder's evaluations do not fit the 5 minutes: `compare` runs it
+    "ladder_levels": (),  # no aid on v1: the ladder (aid levels) is v0's story
 }
-#: ``--demo`` films the first seed of this learner walking, greedily, after the comparison.
-DEMO_GIF_ALGO = "tree-q"
+#: ``--demo`` films this agent walking, greedily, after the comparison: the shipped residual PPO.
+DEMO_GIF_ALGO = "ppo"
 
 
 def runs_of(config: CompareConfig) -> list[PreparedRun]:
@@ -104,13 +118,16 @@ def runs_of(config: CompareConfig) -> list[PreparedRun]:
         check_env_id(env_id)
     for algo in config.algos:
         get_algo(algo)
+    for algo in config.yaml_entries:
+        if algo not in config.algos:
+            raise UsageError(f"--yaml-entry: {algo!r} is not one of the compared --algos {list(config.algos)}")
     out = pathlib.Path(config.out)
     runs = [
         prepare(
             TrainConfig(
                 algo=algo,
                 env_id=env_id,
-                control_steps=config.control_steps,
+                control_steps=_budget_of(config, algo),
                 seed=seed,
                 log_folder=str(out / "logs"),
                 tensorboard_log=str(out / "tb"),
@@ -120,6 +137,7 @@ def runs_of(config: CompareConfig) -> list[PreparedRun]:
                 save_freq=config.save_freq,
                 run_id=seed + 1,
                 ladder_levels=list(config.ladder_levels) or None,
+                yaml_entry=_entry_of(config, algo, env_id),
             )
         )
         for env_id in config.envs
@@ -132,10 +150,54 @@ def runs_of(config: CompareConfig) -> list[PreparedRun]:
     return sorted(runs, key=lambda r: not r.spec.learner)
 
 
+def _entry_of(config: CompareConfig, algo: str, env_id: str) -> str | None:
+    template = config.yaml_entries.get(algo)
+    return None if template is None else template.replace("{env}", env_id)
+
+
+def shipped_plays(config: CompareConfig) -> list[Any]:
+    """The shipped walkers to play: each ``pretrained`` algo on every ground it was shipped for, from the
+    fixed policies' seeds.
+
+    :param config: the comparison
+    :raises UsageError: an unknown algo, a fixed policy, or one shipped for none of the grounds
+    """
+    from humanoid_walk_cli.compare.shipped import ShippedPlay, has_shipped
+
+    plays = []
+    for algo in config.pretrained:
+        if not get_algo(algo).learner:
+            raise UsageError(f"--pretrained: {algo} is a fixed policy; nothing of it is shipped")
+        envs = [e for e in config.envs if has_shipped(config.pretrained_folder, algo, e)]
+        if not envs:
+            raise UsageError(
+                f"--pretrained: no shipped {algo} for {list(config.envs)} under {config.pretrained_folder}/{algo}"
+            )
+        seeds = config.fixed_seeds if config.fixed_seeds is not None else config.seeds
+        plays += [
+            ShippedPlay(algo, e, config.pretrained_folder, s, config.eval_steps, config.interval_seconds)
+            for e in envs
+            for s in range(seeds)
+        ]
+    return plays
+
+
+def _budget_of(config: CompareConfig, algo: str) -> int:
+    if config.fixed_control_steps is not None and not get_algo(algo).learner:
+        return config.fixed_control_steps
+    return config.control_steps
+
+
 def _seeds_of(config: CompareConfig, algo: str) -> int:
     if config.fixed_seeds is not None and not get_algo(algo).learner:
         return config.fixed_seeds
     return config.seeds
+
+
+def _fixed_budget_text(config: CompareConfig) -> str:
+    if config.fixed_control_steps is None or config.fixed_control_steps == config.control_steps:
+        return ""
+    return f" ({config.fixed_control_steps} for the fixed policies)"
 
 
 def _seeds_text(config: CompareConfig) -> str:
@@ -179,6 +241,12 @@ def _run_job(index: int, config: TrainConfig) -> RunSummary:
     return execute(prepare(config), report=lambda n: _queue.put((index, n)), should_stop=_stop.is_set)
 
 
+def _play_job(index: int, play: Any) -> RunSummary:
+    from humanoid_walk_cli.compare.shipped import play_shipped
+
+    return play_shipped(play, report=lambda n: _queue.put((index, n)), should_stop=_stop.is_set)
+
+
 # ----------------------------------------------------------------------- the comparison
 def compare(config: CompareConfig) -> int:
     """Run the comparison and write its outputs.
@@ -187,6 +255,7 @@ def compare(config: CompareConfig) -> int:
     :return: the exit code: 0, 1 if some run failed, 130 if interrupted
     """
     runs = runs_of(config)
+    plays = shipped_plays(config)
     _check_envs(runs)
     # A background job (nohup ... &) ignores SIGINT: let `kill <pid>` stop it as gracefully as Ctrl-C.
     previous_term = signal.signal(signal.SIGTERM, _interrupt)
@@ -196,14 +265,22 @@ def compare(config: CompareConfig) -> int:
     queue, stop = ctx.Queue(), ctx.Event()
     summaries: list[RunSummary] = []
     failures: list[str] = []
-    total = sum(planned_control_steps(r) for r in runs)
+    total = sum(planned_control_steps(r) for r in runs) + sum(p.eval_steps for p in plays)
+    played = f" and {len(plays)} plays of shipped walkers ({', '.join(config.pretrained)})" if plays else ""
     tqdm.write(
         f"compare: {len(runs)} runs ({len(config.algos)} agents x {len(config.envs)} grounds x "
-        f"{_seeds_text(config)}, {config.control_steps} control steps each) on {config.jobs} processes -> {out}"
+        f"{_seeds_text(config)}, {config.control_steps} control steps each{_fixed_budget_text(config)}){played} "
+        f"on {config.jobs} processes "
+        f"-> {out}"
     )
     bar = tqdm(total=total, unit="step", desc="compare", dynamic_ncols=True, smoothing=0.05)
     pool = ProcessPoolExecutor(config.jobs, mp_context=ctx, initializer=_init_worker, initargs=(queue, stop))
-    futures: dict[Future[RunSummary], PreparedRun] = {pool.submit(_run_job, i, r.config): r for i, r in enumerate(runs)}
+    futures: dict[Future[RunSummary], str] = {
+        pool.submit(_run_job, i, r.config): f"{r.spec.name} on {r.config.env_id}, seed {r.config.seed}"
+        for i, r in enumerate(runs)
+    }
+    for i, play in enumerate(plays, start=len(runs)):
+        futures[pool.submit(_play_job, i, play)] = f"shipped {play.algo} on {play.env_id}, seed {play.seed}"
     pending = set(futures)
     interrupted = False
     try:
@@ -257,12 +334,11 @@ def _drain(queue: Any, bar: tqdm) -> None:
 
 def _collect(
     future: Future[RunSummary],
-    run: PreparedRun,
+    name: str,
     summaries: list[RunSummary],
     failures: list[str],
     timeout: float | None = None,
 ) -> None:
-    name = f"{run.spec.name} on {run.config.env_id}, seed {run.config.seed}"
     try:
         summary = future.result(timeout=timeout)
     except Exception as error:  # a crashed run must not take the others down: report it at the end
@@ -290,26 +366,37 @@ def write_outputs(config: CompareConfig, summaries: Sequence[RunSummary]) -> lis
     :param summaries: the runs' summaries
     :return: the written files
     """
+    from humanoid_walk_cli.compare.shipped import SHIPPED_SUFFIX
     from humanoid_walk_cli.plots import plot_forward_velocity  # matplotlib: only when there is a figure to draw
 
     out = pathlib.Path(config.out)
     labels = {name: spec.label for name, spec in ALGOS.items()}
-    order = {algo: k for k, algo in enumerate(config.algos)}
+    for algo in config.pretrained:
+        labels[f"{algo}{SHIPPED_SUFFIX}"] = f"{ALGOS[algo].label}, shipped ({config.pretrained_folder}/{algo})"
+    for algo, template in config.yaml_entries.items():
+        labels[algo] = f"{ALGOS[algo].label} ({template.replace('{env}', '<env>')})"
+    keys = [*config.algos, *(f"{a}{SHIPPED_SUFFIX}" for a in config.pretrained)]
+    order = {algo: k for k, algo in enumerate(keys)}
     ordered = sorted(summaries, key=lambda s: (list(config.envs).index(s.env_id), order.get(s.algo, 99), s.seed or 0))
     curves: dict[str, dict[str, list[tuple[list[float], list[float]]]]] = {e: {} for e in config.envs}
     for s in ordered:
+        if s.algo.endswith(SHIPPED_SUFFIX):
+            continue  # played, not trained here: no training curve
         run_dir = pathlib.Path(config.out) / "logs" / s.algo / f"{s.env_id}_{(s.seed or 0) + 1}"
         columns = read_intervals(run_dir / INTERVALS_FILE)
         curves[s.env_id].setdefault(labels[s.algo], []).append((columns["sim_time"], columns["forward_velocity"]))
     budget = (
         f"{_seeds_text(config)}, {config.control_steps} control steps "
-        f"({config.control_steps / 60:.0f} s simulated) per run, {config.interval_seconds:g} s intervals"
+        f"({config.control_steps / 60:.0f} s simulated) per run{_fixed_budget_text(config)}, "
+        f"{config.interval_seconds:g} s intervals"
     )
     figure = plot_forward_velocity(curves, out / "forward_velocity.png", subtitle=budget)
     header = "\n".join(
         [
             f"Command: `{config.command}`" if config.command else "",
             f"Budget: {budget}; evaluation: {config.eval_steps} deterministic control steps after training.",
+            f"Shipped walkers played (not trained here), from the fixed policies' reset seeds: "
+            f"{', '.join(config.pretrained)}." if config.pretrained else "",
             f"Machine: {machine()}, {config.jobs} parallel processes.",
         ]
     ).strip()

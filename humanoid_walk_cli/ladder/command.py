@@ -13,6 +13,7 @@ from typing import Any
 from humanoid_walk_cli.algos import ALGOS, get_algo
 from humanoid_walk_cli.envs import ENV_IDS, check_env_id, make_vec_env, normalise_env_kwargs
 from humanoid_walk_cli.ladder.run import DEFAULT_LEVELS, Ladder, check_levels, describe_level, run_ladder
+from humanoid_walk_cli.normalize import stats_path, used_normalize
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
 
 
@@ -49,12 +50,29 @@ class AgentSource:
     :param env_wrapper: the rl-zoo3 ``env_wrapper`` entry the agent acts through
     :param build: makes the agent for an env (a VecEnv or a wrapped gymnasium env)
     :param learner: True for a saved learner (``build`` loads its zip), False for a fixed policy
+    :param stats: the learner's VecNormalize statistics (``<run>/<env>/vecnormalize.pkl``) when it trained with
+        ``normalize``, else None; :meth:`play_env` applies them
     """
 
     env_kwargs: dict[str, Any]
     env_wrapper: Any
     build: Callable[[Any], Any]
     learner: bool
+    stats: pathlib.Path | None = None
+
+    def play_env(self, env: Any) -> Any:
+        """``env`` as the agent acts in it: with the run's VecNormalize statistics, frozen, for a learner trained
+        with ``normalize`` (``VecNormalize`` over a VecEnv, ``NormalizedObservations`` over one env); else itself.
+
+        :param env: a VecEnv or a gymnasium env of the agent's env id and wrappers
+        """
+        if self.stats is None:
+            return env
+        from stable_baselines3.common.vec_env import VecEnv
+
+        from humanoid_walk_cli.normalize import NormalizedObservations, load_for_eval
+
+        return load_for_eval(env, self.stats) if isinstance(env, VecEnv) else NormalizedObservations(env, self.stats)
 
 
 def agent_source(
@@ -81,7 +99,8 @@ def agent_source(
         config = read_config(run_dir, env_id)
         env_kwargs = {**(config.get("env_kwargs") or {}), **overrides, **aid}
         load = lambda env: load_agent(spec, run_dir, env_id, config, env)  # noqa: E731
-        return AgentSource(env_kwargs, config.get("env_wrapper"), load, True)
+        stats = stats_path(run_dir, env_id) if used_normalize(config) else None
+        return AgentSource(env_kwargs, config.get("env_wrapper"), load, True, stats)
     run = prepare(TrainConfig(algo=algo, env_id=env_id, env_kwargs=dict(overrides)))
     build = lambda env: spec.build(env, run.settings, seed, None)  # noqa: E731
     return AgentSource({**run.env_kwargs, **aid}, run.settings.env_wrapper, build, False)
@@ -101,7 +120,8 @@ def agent_and_env(
     :param seed: seed of a fixed policy that draws random numbers
     """
     source = agent_source(algo, env_id, folder, exp_id, overrides, seed, balance_assist=True)
-    venv = make_vec_env(env_id, source.env_kwargs, source.env_wrapper, n_envs=1)
+    # A run trained on normalised observations is played with its statistics, frozen.
+    venv = source.play_env(make_vec_env(env_id, source.env_kwargs, source.env_wrapper, n_envs=1))
     agent = source.build(venv)
     return agent, venv, agent.set_env if source.learner else None
 

@@ -144,7 +144,7 @@ def seed_results(spec: AgentSpec, protocol: Protocol, seed: int) -> list[TrialRe
 
     overrides = {"balance_assist": False, **spec.overrides}  # the lab measures the agent alone, unless told
     source = agent_source(spec.algo, spec.env_id, spec.folder, spec.exp_id, overrides, spec.agent_seed, None)
-    nominal_env = make_env(spec.env_id, source.env_kwargs, source.env_wrapper)
+    nominal_env = source.play_env(make_env(spec.env_id, source.env_kwargs, source.env_wrapper))
     try:
         agent = source.build(nominal_env)
         nominal_friction = float(nominal_env.unwrapped.ground_friction)
@@ -154,7 +154,7 @@ def seed_results(spec: AgentSpec, protocol: Protocol, seed: int) -> list[TrialRe
     finally:
         nominal_env.close()
     for trial in push_trials(protocol, seed, strikes) + ground_trials(protocol, seed, nominal_friction):
-        env = make_env(spec.env_id, {**source.env_kwargs, **trial.env_kwargs}, source.env_wrapper)
+        env = source.play_env(make_env(spec.env_id, {**source.env_kwargs, **trial.env_kwargs}, source.env_wrapper))
         try:
             fell, t, d, v, _ = run_episode(agent, env, seed, trial.seconds)
         finally:

@@ -1,0 +1,181 @@
+"""VecNormalize in the CLI as rl-zoo3 applies it: ``normalize:`` wraps the training envs, the statistics are saved
+as ``<run>/<env>/vecnormalize.pkl`` and ``enjoy``, ``compare`` (its evaluation of a trained run and its plays of
+shipped walkers) and ``ladder`` load them frozen. Real training (a tiny budget), real PyBullet."""
+
+from __future__ import annotations
+
+import pathlib
+import pickle
+import shutil
+
+import numpy as np
+import pytest
+import yaml
+from stable_baselines3.common.vec_env import VecNormalize
+
+from humanoid_walk_cli.algos import get_algo
+from humanoid_walk_cli.compare.shipped import ShippedPlay, play_shipped
+from humanoid_walk_cli.enjoy import find_run, load_agent, normalized, read_config, watch
+from humanoid_walk_cli.envs import make_env, make_vec_env
+from humanoid_walk_cli.ladder.command import agent_and_env
+from humanoid_walk_cli.normalize import normalize_kwargs, stats_path
+from humanoid_walk_cli.parsing import UsageError
+from humanoid_walk_cli.train import TrainConfig, execute, played_venv, prepare
+
+ENV_ID = "HumanoidWalk-v1"
+ENTRY = "HumanoidWalk-v1-residual"
+#: Small rollouts: a tiny budget still runs PPO's update (and the statistics see every step).
+TINY = {"n_steps": 64, "batch_size": 64, "n_epochs": 1}
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory: pytest.TempPathFactory) -> pathlib.Path:
+    """A residual PPO trained for 256 agent steps on 2 envs, with a short evaluation (compare's path)."""
+    folder = tmp_path_factory.mktemp("logs")
+    run = prepare(
+        TrainConfig(
+            "ppo", ENV_ID, n_timesteps=256, seed=3, log_folder=str(folder), yaml_entry=ENTRY, hyperparams=TINY,
+            eval_steps=60,
+        )
+    )  # fmt: skip
+    summary = execute(run)
+    assert summary.evaluation is not None and not summary.interrupted
+    return folder
+
+
+def _saved(folder: pathlib.Path) -> VecNormalize:
+    """The statistics as saved (unpickled, no env attached)."""
+    with stats_path(find_run(str(folder), "ppo", ENV_ID), ENV_ID).open("rb") as stream:
+        return pickle.load(stream)
+
+
+def test_train_saves_the_statistics_it_trained_with(trained: pathlib.Path) -> None:
+    run_dir = find_run(str(trained), "ppo", ENV_ID)
+    config = read_config(run_dir, ENV_ID)
+    assert config["normalize"] == {"norm_obs": True, "norm_reward": False}  # rl-zoo3's key, as the YAML wrote it
+    saved = _saved(trained)
+    assert saved.norm_obs and not saved.norm_reward
+    # Every training step updated them (2 envs x 256 steps, and the resets), and they are not the defaults.
+    assert saved.obs_rms.count > 256
+    assert np.any(saved.obs_rms.mean != 0) and np.any(saved.obs_rms.var != 1)
+
+
+def test_enjoy_plays_with_the_saved_statistics_frozen(trained: pathlib.Path) -> None:
+    run_dir = find_run(str(trained), "ppo", ENV_ID)
+    config = read_config(run_dir, ENV_ID)
+    saved = _saved(trained)
+    env = normalized(make_env(ENV_ID, config["env_kwargs"], config["env_wrapper"]), run_dir, ENV_ID, config)
+    try:
+        normalizer = env.normalizer
+        assert not normalizer.training and not normalizer.norm_reward
+        np.testing.assert_array_equal(normalizer.obs_rms.mean, saved.obs_rms.mean)
+        np.testing.assert_array_equal(normalizer.obs_rms.var, saved.obs_rms.var)
+        agent = load_agent(get_algo("ppo"), run_dir, ENV_ID, config, env)
+        raw, _ = env.env.reset(seed=5)
+        seen = normalizer.normalize_obs(raw)
+        obs, _ = env.reset(seed=5)
+        np.testing.assert_array_equal(obs, seen)  # the wrapper hands the policy the normalised observation
+        for _ in range(30):
+            obs, *_ = env.step(agent.predict(obs, deterministic=True)[0])
+        # Frozen: playing does not move them.
+        np.testing.assert_array_equal(normalizer.obs_rms.mean, saved.obs_rms.mean)
+        # The policy acts on the normalised observation: played on the raw one it does something else.
+        with_stats, _ = agent.predict(seen, deterministic=True)
+        without, _ = agent.predict(raw, deterministic=True)
+        assert not np.allclose(with_stats, without)
+    finally:
+        env.close()
+    (result,) = watch(str(trained), "ppo", ENV_ID, seed=5)
+    assert result.length > 0
+
+
+def test_enjoy_refuses_a_normalised_run_without_its_statistics(trained: pathlib.Path, tmp_path: pathlib.Path) -> None:
+    copy = tmp_path / "ppo" / f"{ENV_ID}_1"
+    shutil.copytree(find_run(str(trained), "ppo", ENV_ID), copy)
+    stats_path(copy, ENV_ID).unlink()
+    with pytest.raises(UsageError, match=r"vecnormalize\.pkl"):
+        watch(str(tmp_path), "ppo", ENV_ID)
+
+
+def test_compare_and_ladder_load_the_saved_statistics(trained: pathlib.Path) -> None:
+    saved = _saved(trained)
+    run_dir = find_run(str(trained), "ppo", ENV_ID)
+    config = read_config(run_dir, ENV_ID)
+    # compare's evaluation of a trained run (train.evaluate) plays through played_venv ...
+    run = prepare(
+        TrainConfig("ppo", ENV_ID, seed=3, log_folder=str(trained), yaml_entry=ENTRY, hyperparams=TINY, run_id=1)
+    )
+    venv = played_venv(run, make_vec_env(ENV_ID, run.env_kwargs, run.settings.env_wrapper, n_envs=2))
+    try:
+        assert isinstance(venv, VecNormalize) and not venv.training and not venv.norm_reward
+        np.testing.assert_array_equal(venv.obs_rms.mean, saved.obs_rms.mean)
+    finally:
+        venv.close()
+    # ... the ladder through agent_and_env ...
+    _, ladder_venv, _ = agent_and_env("ppo", ENV_ID, str(trained), 0, {})
+    try:
+        assert isinstance(ladder_venv, VecNormalize) and not ladder_venv.training
+        np.testing.assert_array_equal(ladder_venv.obs_rms.var, saved.obs_rms.var)
+    finally:
+        ladder_venv.close()
+    # ... and a shipped walker (the same layout) through play_shipped, whose evaluation it reports.
+    summary = play_shipped(ShippedPlay("ppo", ENV_ID, str(trained), seed=0, eval_steps=60))
+    assert summary.algo == "ppo-shipped" and summary.evaluation is not None
+    assert summary.evaluation["assist_kp"] == 0.0
+    assert config["env_kwargs"]["balance_assist"] is False
+
+
+@pytest.mark.parametrize(
+    "value",
+    ["yes", 1, [True], {"norm_obs": 1}, {"norm_reward": "no"}, {"clip_obs": -1.0}, {"gamma": 1.5}, {"venv": None}],
+)
+def test_bad_normalize_values_are_refused_naming_it(value: object) -> None:
+    with pytest.raises(ValueError, match="normalize"):
+        normalize_kwargs(value)
+    with pytest.raises(ValueError, match="normalize"):
+        prepare(TrainConfig("ppo", ENV_ID, yaml_entry=ENTRY, hyperparams={"normalize": value}))
+
+
+def test_normalize_follows_rl_zoo3() -> None:
+    assert normalize_kwargs(None) is None and normalize_kwargs(False) is None
+    assert normalize_kwargs(True) == {}
+    # The algorithm's gamma becomes the reward normaliser's discount, unless the entry sets one.
+    assert normalize_kwargs(True, gamma=0.95) == {"gamma": 0.95}
+    assert normalize_kwargs({"norm_reward": False, "gamma": 0.9}, gamma=0.99) == {"norm_reward": False, "gamma": 0.9}
+    settings = prepare(TrainConfig("ppo", ENV_ID, yaml_entry=ENTRY)).settings
+    assert settings.normalize == {"norm_obs": True, "norm_reward": False, "gamma": 0.99}
+    assert "normalize" not in settings.algo_kwargs
+    # A fixed policy acts on the raw observation: normalize is refused for it.
+    with pytest.raises(ValueError, match="normalize"):
+        prepare(TrainConfig("balanced-gait", ENV_ID, hyperparams={"normalize": True}))
+
+
+def test_the_residual_entries_hold_the_probe_settings() -> None:
+    from baselines.balanced_gait import BalancedGait
+
+    for algo in ("ppo", "sac"):
+        for env_id, target in ((ENV_ID, 1.5), ("HumanoidWalkSlippery-v1", 0.8)):
+            run = prepare(TrainConfig(algo, env_id, yaml_entry=f"{env_id}-residual"))
+            assert run.env_kwargs == BalancedGait.env_kwargs()
+            ((path, kwargs),) = run.settings.env_wrapper[0].items()
+            assert path == "baselines.residual.wrap_residual" and kwargs["scale"] == 0.15
+            assert kwargs["reward"] == {"target_speed": target, "fall_penalty": 5.0, "energy_weight": 0.0}
+            assert run.settings.n_envs == 2 and run.settings.normalize["norm_reward"] is False
+    ppo = prepare(TrainConfig("ppo", ENV_ID, yaml_entry=ENTRY)).settings.algo_kwargs
+    assert {k: ppo[k] for k in ("n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda")} == {
+        "n_steps": 1024, "batch_size": 256, "n_epochs": 5, "gamma": 0.99, "gae_lambda": 0.95,
+    }  # fmt: skip  (SB3's defaults where the probe kept them: none of HumanoidWalk-v1's entry leaks in)
+    assert ppo["policy_kwargs"] == {"net_arch": [64, 64], "log_std_init": -1.0}
+
+
+def test_sac_trains_saves_and_plays_with_its_statistics(tmp_path: pathlib.Path) -> None:
+    hyper = {"learning_starts": 50, "batch_size": 32, "buffer_size": 1000}
+    config = TrainConfig("sac", ENV_ID, n_timesteps=120, seed=0, log_folder=str(tmp_path), yaml_entry=ENTRY)
+    run = prepare(TrainConfig(**{**config.__dict__, "hyperparams": hyper}))
+    summary = execute(run)
+    assert summary.model_path and pathlib.Path(summary.model_path).exists()
+    assert stats_path(run.run_dir, ENV_ID).exists()
+    config = yaml.safe_load((run.run_dir / ENV_ID / "config.yml").read_text())
+    assert config["algo"] == "sac" and config["buffer_size"] == 1000
+    (result,) = watch(str(tmp_path), "sac", ENV_ID, seed=1)
+    assert result.length > 0
