@@ -374,7 +374,7 @@ def write_outputs(config: CompareConfig, summaries: Sequence[RunSummary]) -> lis
     for algo in config.pretrained:
         labels[f"{algo}{SHIPPED_SUFFIX}"] = f"{ALGOS[algo].label}, shipped ({config.pretrained_folder}/{algo})"
     for algo, template in config.yaml_entries.items():
-        labels[algo] = f"{ALGOS[algo].label} ({template.replace('{env}', '<env>')})"
+        labels[algo] = f"{ALGOS[algo].label} (YAML entry {template.replace('{env}', '<env>')})"
     keys = [*config.algos, *(f"{a}{SHIPPED_SUFFIX}" for a in config.pretrained)]
     order = {algo: k for k, algo in enumerate(keys)}
     ordered = sorted(summaries, key=lambda s: (list(config.envs).index(s.env_id), order.get(s.algo, 99), s.seed or 0))
