@@ -269,10 +269,7 @@ def _enjoy(args: argparse.Namespace) -> int:
     )
     for k, r in enumerate(results):
         end = "fell" if r.fell else "time limit"
-        print(
-            f"episode {k}: distance {r.distance:.2f} m, velocity {r.velocity:.2f} m/s, {r.length} steps ({end}), "
-            f"{r.aid}"
-        )
+        print(f"episode {k}: distance {r.distance:.2f} m, velocity {r.velocity:.2f} m/s, {r.length} steps ({end})")
         if r.gait is not None:
             print(f"  gait: {r.gait.describe()}")
     if args.video:

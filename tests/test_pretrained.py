@@ -45,6 +45,9 @@ def test_a_shipped_model_is_small_bufferless_unaided_and_configured(run_dir):
         assert config["env_kwargs"]["assist_kp"] <= config["assist_ladder"]["lowest_walking_kp"]
     else:
         assert config["env_kwargs"].get("balance_assist") is False
+    if config.get("normalize"):
+        # Trained on normalised observations: the statistics travel with the model (rl-zoo3's place).
+        assert (run_dir / env_id / "vecnormalize.pkl").stat().st_size > 0
 
 
 UNAIDED = [r for r in RUNS if run_of(r)[1].endswith("-v1")]
@@ -81,3 +84,23 @@ def test_enjoy_plays_a_weaned_v0_walker_at_its_recorded_aid(run_dir):
     stdout, distance, _ = _enjoy(run_dir)
     assert f"(aid kp {kp:g})" in stdout  # the aid it was weaned to, named
     assert distance > 5.0
+
+
+RESIDUAL = PRETRAINED / "ppo" / "HumanoidWalk-v1_1"
+
+
+def test_the_shipped_residual_learner_walks_unaided_through_enjoy():
+    """The learned walker over BalancedGait (residual PPO, no aid), played with its VecNormalize statistics on a
+    reset seed its training and its model selection never used: a full episode, at least 15 m."""
+    config = yaml.safe_load((RESIDUAL / "HumanoidWalk-v1" / "config.yml").read_text())
+    assert config["normalize"] and "baselines.residual.wrap_residual" in config["env_wrapper"][0]
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    done = subprocess.run(
+        [CLI, "enjoy", "--algo", "ppo", "--env", "HumanoidWalk-v1", "-f", str(PRETRAINED), "--exp-id", "1",
+         "--seed", "2000"],
+        env=env, capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr[-3000:]
+    match = re.search(r"episode 0: distance (-?[\d.]+) m, velocity [-\d.]+ m/s, (\d+) steps \(time limit", done.stdout)
+    assert match and "(no aid)" in done.stdout, done.stdout
+    assert float(match.group(1)) >= 15.0 and int(match.group(2)) == 1000

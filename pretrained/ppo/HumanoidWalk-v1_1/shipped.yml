@@ -1,0 +1,7 @@
+source: /work/runs/out/ppo/HumanoidWalk-v1_1
+model: best_model.zip
+statistics: best_vecnormalize.pkl
+kept_at:
+  steps: 260000
+  mean_distance: 21.791
+  distances: 21.64 21.97 21.77
