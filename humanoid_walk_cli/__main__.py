@@ -81,6 +81,14 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--vec-env", default="dummy", help=f"one of: {', '.join(VEC_ENVS)}")
     train.add_argument("--save-freq", type=int, default=-1, help="agent steps between checkpoints (-1: none)")
     train.add_argument("--eval-steps", type=int, default=1000, help="control steps of evaluation after training")
+    train.add_argument(
+        "--eval-freq",
+        type=int,
+        default=0,
+        help="a learner's greedy evaluation every N agent steps while it trains: evaluations.csv, best_model.zip "
+        "(0: none)",
+    )
+    train.add_argument("--eval-episodes", type=int, default=1, help="episodes per evaluation of --eval-freq")
     train.add_argument("--interval", type=float, default=10.0, help="seconds per forward-velocity interval")
     train.add_argument("--verbose", type=int, default=0)
 
@@ -176,6 +184,12 @@ def build_parser() -> argparse.ArgumentParser:
         "on the fixed policies' seeds, e.g. ppo",
     )
     comp.add_argument("--pretrained-folder", default="pretrained", help="the shipped walkers' folder")
+    comp.add_argument(
+        "--eval-freq",
+        type=int,
+        default=None,
+        help="the learners' greedy evaluation every N agent steps while they train: eval_curve.png (default: none)",
+    )
     add_queue_arguments(comp)  # --storage/--study-name: the runs shared through an Optuna study
     add_tune_parser(sub)
     add_ladder_parser(sub)
@@ -206,6 +220,8 @@ def _train(args: argparse.Namespace) -> int:
             if args.assist_curriculum is None
             else parse_key_values(args.assist_curriculum, "--assist-curriculum"),
             yaml_entry=args.yaml_entry,
+            eval_freq=args.eval_freq,
+            eval_episodes=args.eval_episodes,
         )
     )
     import torch  # after the input checks: it takes seconds to import
@@ -308,6 +324,7 @@ def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
         pretrained=list(args.pretrained) if args.pretrained is not None else list(base.pretrained),
         pretrained_folder=args.pretrained_folder,
         fixed_control_steps=base.fixed_control_steps if args.n_timesteps is None else None,
+        eval_freq=args.eval_freq if args.eval_freq is not None else base.eval_freq,
     )
     if config.control_steps < 1:
         raise UsageError(f"-n/--n-timesteps: must be >= 1 control step, got {config.control_steps}")

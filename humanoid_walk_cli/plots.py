@@ -91,3 +91,51 @@ def plot_forward_velocity(
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def plot_eval_curves(
+    curves: Mapping[str, Mapping[str, Sequence[tuple[Sequence[float], Sequence[float], Sequence[float]]]]],
+    levels: Mapping[str, Mapping[str, float]],
+    path: pathlib.Path,
+    subtitle: str = "",
+) -> pathlib.Path:
+    """The learners' greedy evaluations while they train (``evaluations.csv``), one line per seed, against the
+    agents that do not train here (fixed policies, shipped walkers) as dashed levels.
+
+    :param curves: env id -> agent label -> per seed, (training control steps, distance per episode, falls)
+    :param levels: env id -> agent label -> its evaluation's distance per episode (IQM over seeds)
+    :param path: the PNG to write
+    :param subtitle: a line under the title
+    :return: ``path``
+    """
+    envs = list(curves)
+    fig, axes = plt.subplots(1, len(envs), figsize=(max(8.5, 6.5 * len(envs)), 4.6), sharey=True, squeeze=False)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, env_id in zip(axes[0], envs):
+        k = 0
+        for label, seeds in curves[env_id].items():
+            color = colors[k % len(colors)]
+            k += 1
+            for n, (steps, distances, falls) in enumerate(seeds):
+                ax.plot(steps, distances, "-", color=color, lw=1.5, label=label if n == 0 else None)
+                fell = [i for i, f in enumerate(falls) if f > 0]
+                # A hollow marker: that evaluation fell (its distance is not a walk's).
+                ax.plot([steps[i] for i in fell], [distances[i] for i in fell], "o", mfc="none", color=color)
+                ax.plot([s for i, s in enumerate(steps) if i not in fell],
+                        [d for i, d in enumerate(distances) if i not in fell], "o", color=color, ms=4)  # fmt: skip
+        for label, level in levels.get(env_id, {}).items():
+            color = colors[k % len(colors)]
+            k += 1
+            ax.axhline(level, ls="--", color=color, lw=1.2, label=f"{label}: {level:.1f} m")
+        ax.set_title(env_id)
+        ax.set_xlabel("training control steps")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="lower right")
+    axes[0][0].set_ylabel("greedy distance per episode (m)")
+    title = "Greedy evaluations while training (hollow: the evaluation fell)"
+    fig.suptitle(title + (f"\n{subtitle}" if subtitle else ""), fontsize=9)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -65,6 +65,9 @@ class TrainConfig:
     :param ladder_levels: after the evaluation, run the aid ladder at these kp levels (one episode per
         env and level: ``humanoid_walk_cli.ladder``); None: no ladder
     :param yaml_entry: the agent's YAML entry to read (e.g. ``HumanoidWalk-v0-weaning``); None: ``env_id``'s
+    :param eval_freq: a learner's greedy evaluation every this many agent steps during training, its curve in
+        ``evaluations.csv`` and its best model kept (``eval_curve.GreedyEvalCallback``); 0: none
+    :param eval_episodes: full episodes' worth of control steps per evaluation during training
     """
 
     algo: str
@@ -86,6 +89,8 @@ class TrainConfig:
     assist_curriculum: dict[str, Any] | None = None
     yaml_entry: str | None = None
     ladder_levels: list[float] | None = None
+    eval_freq: int = 0
+    eval_episodes: int = 1
 
 
 @dataclass
@@ -120,6 +125,10 @@ def prepare(config: TrainConfig) -> PreparedRun:
         value = getattr(config, name)
         if value is not None and value < 1:
             raise UsageError(f"-n/--n-timesteps: must be >= 1 step, got {value}")
+    if config.eval_freq < 0:
+        raise UsageError(f"--eval-freq: must be >= 0 agent steps (0: none), got {config.eval_freq}")
+    if config.eval_episodes < 1:
+        raise UsageError(f"--eval-episodes: must be >= 1, got {config.eval_episodes}")
     if config.eval_steps < 0:
         raise UsageError(f"--eval-steps: must be >= 0, got {config.eval_steps}")
     if not config.interval_seconds > 0:
@@ -315,6 +324,20 @@ def execute(
                 curriculum = make_curriculum(kwargs)
                 callbacks.append(curriculum)
             callbacks += make_callbacks(run.settings.callback)
+            if config.eval_freq > 0:
+                from humanoid_walk_cli.eval_curve import GreedyEvalCallback
+
+                eval_seed = None if config.seed is None else config.seed + 30_000
+                callbacks.append(
+                    GreedyEvalCallback(
+                        lambda: build_venv(run, 1, eval_seed, monitor=False),
+                        run.run_dir,
+                        config.eval_freq,
+                        config.eval_episodes,
+                        interval,
+                        eval_seed,
+                    )
+                )
             if config.save_freq > 0:
                 # With VecNormalize, each checkpoint keeps its statistics too (rl_model_vecnormalize_<n>_steps.pkl).
                 every = max(config.save_freq // n_envs, 1)

@@ -296,6 +296,8 @@ def test_demo_preset_is_the_unaided_v1_headline() -> None:
          ("balanced-gait", 0, 6_000, None), ("balanced-gait", 1, 6_000, None)]
     )  # fmt: skip
     assert all(not r.env_kwargs["balance_assist"] for r in runs_of(config))  # no aid anywhere
+    # The short training's learning curve: greedy evaluations every 6,000 steps (the learners only).
+    assert {(r.config.algo, r.config.eval_freq) for r in runs_of(config)} == {("ppo", 6000), ("balanced-gait", 0)}
     # The shipped residual PPO is played on BalancedGait's seeds, and filmed.
     assert [(p.algo, p.env_id, p.seed) for p in shipped_plays(config)] == [
         ("ppo", "HumanoidWalk-v1", 0), ("ppo", "HumanoidWalk-v1", 1)

@@ -179,3 +179,22 @@ def test_sac_trains_saves_and_plays_with_its_statistics(tmp_path: pathlib.Path) 
     assert config["algo"] == "sac" and config["buffer_size"] == 1000
     (result,) = watch(str(tmp_path), "sac", ENV_ID, seed=1)
     assert result.length > 0
+
+
+def test_greedy_evaluations_while_training_give_a_curve_and_keep_the_best(tmp_path: pathlib.Path) -> None:
+    from humanoid_walk_cli.eval_curve import EVALUATIONS_FILE, read_evaluations
+
+    run = prepare(
+        TrainConfig("ppo", ENV_ID, n_timesteps=128, seed=1, log_folder=str(tmp_path), yaml_entry=ENTRY,
+                    hyperparams=TINY, eval_freq=128)
+    )  # fmt: skip
+    execute(run)
+    curve = read_evaluations(run.run_dir / EVALUATIONS_FILE)
+    assert curve["agent_steps"] == [0.0, 128.0]  # where it starts from, then every 128 agent steps
+    assert all(d > 10.0 for d in curve["mean_distance"]) and curve["episodes"] == [1.0, 1.0]  # over BalancedGait
+    assert 0.0 in curve["falls"]  # a full episode (BalancedGait's walk, barely changed) keeps its model ...
+    assert (run.run_dir / "best_model.zip").exists() and (run.run_dir / "best_vecnormalize.pkl").exists()
+    (result,) = watch(str(tmp_path), "ppo", ENV_ID, seed=4, load_best=True)
+    assert result.length > 0
+    with pytest.raises(ValueError, match="--eval-freq"):
+        prepare(TrainConfig("ppo", ENV_ID, yaml_entry=ENTRY, eval_freq=-1))

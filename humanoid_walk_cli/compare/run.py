@@ -49,6 +49,8 @@ class CompareConfig:
     :param pretrained: algos whose shipped walker (``<pretrained_folder>/<algo>/<env>_<n>/``, the latest) is
         played beside the trained agents on every ground that has one, from the fixed policies' seeds
     :param pretrained_folder: the folder of shipped walkers
+    :param eval_freq: the learners' greedy evaluation every this many agent steps while they train (their curve
+        drawn in ``eval_curve.png`` beside the fixed policies' and the shipped walkers' evaluations); 0: none
     :param fixed_control_steps: the fixed policies' budget (they learn nothing: a shorter run shows their level);
         None: ``control_steps``
     """
@@ -70,6 +72,7 @@ class CompareConfig:
     pretrained: Sequence[str] = ()
     pretrained_folder: str = "pretrained"
     fixed_control_steps: int | None = None
+    eval_freq: int = 0
 
 
 #: ``--quick``: every agent on both grounds, 2 seeds, 2,000 control steps (33 s simulated) per run.
@@ -95,6 +98,7 @@ DEMO = {
     "fixed_seeds": 2,  # BalancedGait and the shipped walker on the same 2 reset seeds
     "control_steps": 24_000,
     "fixed_control_steps": 6_000,  # BalancedGait learns nothing: 100 s of walking shows its level
+    "eval_freq": 6_000,  # the learning curve: a greedy episode at 0, 6k, 12k, 18k and 24k steps
     "interval_seconds": 10.0,
     "eval_steps": 1000,
     "out": "results/demo",
@@ -138,6 +142,7 @@ def runs_of(config: CompareConfig) -> list[PreparedRun]:
                 run_id=seed + 1,
                 ladder_levels=list(config.ladder_levels) or None,
                 yaml_entry=_entry_of(config, algo, env_id),
+                eval_freq=config.eval_freq if get_algo(algo).learner else 0,
             )
         )
         for env_id in config.envs
@@ -391,6 +396,7 @@ def write_outputs(config: CompareConfig, summaries: Sequence[RunSummary]) -> lis
         f"{config.interval_seconds:g} s intervals"
     )
     figure = plot_forward_velocity(curves, out / "forward_velocity.png", subtitle=budget)
+    extra = [] if config.eval_freq <= 0 else [_eval_curve_figure(config, ordered, labels, out, budget)]
     header = "\n".join(
         [
             f"Command: `{config.command}`" if config.command else "",
@@ -401,7 +407,7 @@ def write_outputs(config: CompareConfig, summaries: Sequence[RunSummary]) -> lis
         ]
     ).strip()
     table = rows(ordered, labels)
-    written = [figure, write_csv(table, out / "results.csv")]
+    written = [figure, *extra, write_csv(table, out / "results.csv")]
     ladders = pooled_ladders([s.ladder for s in ordered if s.ladder])
     ladder_section = ""
     if ladders:
@@ -415,6 +421,32 @@ def write_outputs(config: CompareConfig, summaries: Sequence[RunSummary]) -> lis
     if ladder_section:
         md.write_text(md.read_text() + ladder_section)
     return [*written, md]
+
+
+def _eval_curve_figure(
+    config: CompareConfig, ordered: Sequence[RunSummary], labels: dict[str, str], out: pathlib.Path, budget: str
+) -> pathlib.Path:
+    """``eval_curve.png``: each learner seed's greedy evaluations while it trained, beside the evaluations of the
+    agents that did not train here (fixed policies, shipped walkers) as levels."""
+    from humanoid_walk_cli.compare.shipped import SHIPPED_SUFFIX
+    from humanoid_walk_cli.eval_curve import EVALUATIONS_FILE, read_evaluations
+    from humanoid_walk_cli.plots import plot_eval_curves
+    from humanoid_walk_cli.stats import bootstrap_ci
+
+    curves: dict[str, dict[str, list[Any]]] = {e: {} for e in config.envs}
+    flat: dict[str, dict[str, list[float]]] = {e: {} for e in config.envs}
+    for s in ordered:
+        run_dir = out / "logs" / s.algo / f"{s.env_id}_{(s.seed or 0) + 1}"
+        columns = read_evaluations(run_dir / EVALUATIONS_FILE)
+        if columns["control_steps"]:
+            curves[s.env_id].setdefault(labels[s.algo], []).append(
+                (columns["control_steps"], columns["mean_distance"], columns["falls"])
+            )
+        elif s.evaluation and (s.algo.endswith(SHIPPED_SUFFIX) or not get_algo(s.algo).learner):
+            flat[s.env_id].setdefault(labels[s.algo], []).append(float(s.evaluation.get("mean_distance", "nan")))
+    levels = {e: {label: float(bootstrap_ci(v)[0]) for label, v in d.items()} for e, d in flat.items()}
+    subtitle = f"{budget};\none greedy episode per evaluation every {config.eval_freq} agent steps"
+    return plot_eval_curves(curves, levels, out / "eval_curve.png", subtitle)
 
 
 def with_quick(config: CompareConfig) -> CompareConfig:
