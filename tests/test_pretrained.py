@@ -70,11 +70,12 @@ def _enjoy(run_dir: pathlib.Path) -> tuple[str, float, int]:
 
 @pytest.mark.parametrize("run_dir", UNAIDED, ids=[f"{a}/{e}_{n}" for a, e, n in map(run_of, UNAIDED)])
 def test_enjoy_plays_a_shipped_unaided_walker_a_full_episode(run_dir):
-    """Every v1 walker, with no aid: 15-17 m in the full 1,000 steps when shipped (issue 21: the only
-    played model used to be the aided v0 DQN, under a "no aid" comment)."""
+    """Every v1 walker, with no aid: 15-22 m in the full 1,000 steps when shipped, 11 m on the slippery ground
+    (issue 21: the only played model used to be the aided v0 DQN, under a "no aid" comment)."""
     stdout, distance, length = _enjoy(run_dir)
     assert "(no aid)" in stdout.splitlines()[0] or "(no aid)" in stdout
-    assert distance > 12.0 and length == 1000  # it walks the whole episode: no fall forward
+    least = 8.0 if "Slippery" in run_dir.name else 12.0  # BalancedGait alone: about 5 m there, 17 m on v1
+    assert distance > least and length == 1000  # it walks the whole episode: no fall forward
 
 
 @pytest.mark.parametrize("run_dir", WEANED, ids=[f"{a}/{e}_{n}" for a, e, n in map(run_of, WEANED)])
@@ -86,21 +87,29 @@ def test_enjoy_plays_a_weaned_v0_walker_at_its_recorded_aid(run_dir):
     assert distance > 5.0
 
 
-RESIDUAL = PRETRAINED / "ppo" / "HumanoidWalk-v1_1"
+#: The shipped residual learners and the distance each must walk in one full, unaided episode (BalancedGait alone
+#: walks about 17 m on v1 and 5 m on the slippery ground).
+RESIDUAL = [
+    (PRETRAINED / "ppo" / "HumanoidWalk-v1_1", 15.0),
+    (PRETRAINED / "ppo" / "HumanoidWalk-v1_2", 15.0),
+    (PRETRAINED / "ppo" / "HumanoidWalkSlippery-v1_1", 8.0),
+]
 
 
-def test_the_shipped_residual_learner_walks_unaided_through_enjoy():
-    """The learned walker over BalancedGait (residual PPO, no aid), played with its VecNormalize statistics on a
-    reset seed its training and its model selection never used: a full episode, at least 15 m."""
-    config = yaml.safe_load((RESIDUAL / "HumanoidWalk-v1" / "config.yml").read_text())
+@pytest.mark.parametrize(("run_dir", "least"), RESIDUAL, ids=[r.name for r, _ in RESIDUAL])
+def test_the_shipped_residual_learner_walks_unaided_through_enjoy(run_dir, least):
+    """A learned walker over BalancedGait (residual PPO, no aid), played with its VecNormalize statistics on a
+    reset seed its training and its model selection never used: a full episode, at least ``least`` metres."""
+    _, env_id, exp_id = run_of(run_dir)
+    config = yaml.safe_load((run_dir / env_id / "config.yml").read_text())
     assert config["normalize"] and "baselines.residual.wrap_residual" in config["env_wrapper"][0]
     env = {**os.environ, "MPLBACKEND": "Agg"}
     done = subprocess.run(
-        [CLI, "enjoy", "--algo", "ppo", "--env", "HumanoidWalk-v1", "-f", str(PRETRAINED), "--exp-id", "1",
+        [CLI, "enjoy", "--algo", "ppo", "--env", env_id, "-f", str(PRETRAINED), "--exp-id", str(exp_id),
          "--seed", "2000"],
         env=env, capture_output=True, text=True, timeout=600,
     )  # fmt: skip
     assert done.returncode == 0, done.stderr[-3000:]
     match = re.search(r"episode 0: distance (-?[\d.]+) m, velocity [-\d.]+ m/s, (\d+) steps \(time limit", done.stdout)
     assert match and "(no aid)" in done.stdout, done.stdout
-    assert float(match.group(1)) >= 15.0 and int(match.group(2)) == 1000
+    assert float(match.group(1)) >= least and int(match.group(2)) == 1000

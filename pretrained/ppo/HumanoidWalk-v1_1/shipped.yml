@@ -1,4 +1,4 @@
-source: /work/runs/out/ppo/HumanoidWalk-v1_1
+source: python examples/residual_learning_curve.py --seed 0 --steps 300000
 model: best_model.zip
 statistics: best_vecnormalize.pkl
 kept_at:
