@@ -26,8 +26,8 @@ COMMAND_PREFIX = "command_"
 
 
 @runtime_checkable
-class CommandedController(Protocol):
-    """A controller a learner can steer: SB3's ``predict`` plus ``set_command``."""
+class PolicyController(Protocol):
+    """A controller that acts like an SB3 policy: ``predict`` with a recurrent state of its own."""
 
     def predict(
         self,
@@ -38,6 +38,11 @@ class CommandedController(Protocol):
     ) -> tuple[np.ndarray, Any]:
         """The env action for an observation; ``state`` is the controller's own (e.g. a cycle counter)."""
         ...
+
+
+@runtime_checkable
+class CommandedController(PolicyController, Protocol):
+    """A controller a learner can steer: SB3's ``predict`` plus ``set_command``."""
 
     def set_command(self, command: Mapping[str, float]) -> None:
         """Take ``command`` (name -> value) from the next control step on, without a restart."""

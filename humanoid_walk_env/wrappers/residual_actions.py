@@ -10,32 +10,21 @@ residual at 0 the env sees exactly the controller's actions, so a learner starts
 
 from __future__ import annotations
 
-from typing import Any, Protocol, SupportsFloat, runtime_checkable
+from typing import Any, SupportsFloat
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from humanoid_walk_env.wrappers.controller_commands import controller_phase
+from humanoid_walk_env.wrappers.controller_commands import PolicyController, controller_phase
 from humanoid_walk_env.wrappers.scaled_controller_actions import PHASE_NAME
 
 #: Name prefix of the appended controller-action entries of the observation.
 CONTROLLER_ACTION_PREFIX = "controller_action_"
 
 
-@runtime_checkable
-class ResidualController(Protocol):
-    """A controller the residual is added to: SB3's ``predict`` with a recurrent state."""
-
-    def predict(
-        self,
-        observation: np.ndarray,
-        state: Any = None,
-        episode_start: np.ndarray | None = None,
-        deterministic: bool = True,
-    ) -> tuple[np.ndarray, Any]:
-        """The env action for an observation, and the controller's next state."""
-        ...
+#: A controller the residual is added to: SB3's ``predict`` with a recurrent state.
+ResidualController = PolicyController
 
 
 def check_scale(scale: Any, n: int, name: str = "scale") -> np.ndarray:
