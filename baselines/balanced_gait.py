@@ -35,13 +35,16 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
+from baselines import ground_sensing
 from baselines._observations import observation_batch
 from humanoid_walk_env import pd_servos
 from humanoid_walk_env.walk_env import JOINT_VELOCITY_SCALE
 
-#: Rows of the controller's state per env (SB3's ``state``): see :meth:`BalancedGait.predict`.
-STATE_SIZE = 5
-_T, _STANCE, _STATE_TIME, _SWING_STATE, _SPEED_INTEGRAL = range(STATE_SIZE)
+#: Rows of the controller's state per env (SB3's ``state``): see :meth:`BalancedGait.predict`; the gait's
+#: five, then the ground-sensing law's (``baselines.ground_sensing.SENSE_ROWS``, zeros without the law).
+_CORE = 5
+STATE_SIZE = _CORE + ground_sensing.SENSE_ROWS
+_T, _STANCE, _STATE_TIME, _SWING_STATE, _SPEED_INTEGRAL = range(_CORE)
 _RIGHT, _LEFT = 0, 1
 _SIDES = ("right", "left")
 
@@ -178,12 +181,26 @@ class BalancedGaitGains:
 
     @classmethod
     def for_friction(cls, friction: float) -> BalancedGaitGains:
-        """The tuned settings for a ground: :data:`SLIPPERY_GAINS` below a contact friction of 0.5
-        (``HumanoidWalkSlippery-v1``, 0.1), the defaults above it (``HumanoidWalk-v1``, 1.0).
+        """The tuned settings for a ground a user knows: :data:`SLIPPERY_GAINS` below a contact friction of 0.5
+        (``HumanoidWalkSlippery-v1``, 0.1), the defaults above it (``HumanoidWalk-v1``, 1.0). A helper for
+        being told (``BalancedGait(env, gains=BalancedGaitGains.for_friction(f))``); BalancedGait never calls
+        it: with no ``gains`` it senses the ground (``baselines.ground_sensing``).
 
         :param friction: the ground's friction coefficient (the env's ``ground_friction``)
         """
         return SLIPPERY_GAINS if friction < 0.5 else cls()
+
+    @classmethod
+    def named(cls, name: str) -> BalancedGaitGains:
+        """A named setting, for configuration files: ``"default"``, ``"slippery"`` (:data:`SLIPPERY_GAINS`) or
+        ``"human_stride"``.
+
+        :raises ValueError: another name, naming ``gains``
+        """
+        named = {"default": cls(), "slippery": SLIPPERY_GAINS, "human_stride": HUMAN_STRIDE_GAINS}
+        if name not in named:
+            raise ValueError(f"gains: unknown name {name!r}; allowed: {sorted(named)}")
+        return named[name]
 
 
 #: Settings tuned on friction 0.1 (a local search from the defaults, seeds 0-2 of HumanoidWalkSlippery-v1):
@@ -286,19 +303,23 @@ class BalancedGait:
     """SIMBICON-style balance and walking for ``HumanoidWalk-v1`` in ``control="pd"``, no aid.
 
     ``predict`` takes one observation or a batch (a VecEnv's) and returns the env's actions (targets, then
-    torque offsets) and the next ``state``, an array ``(n_envs, 5)``: seconds since the episode began,
-    the stance leg (0 right, 1 left), seconds in the current swing state, the swing state (0, 1), and the
-    speed error's integral (m; 0 unless ``k_speed_integral`` is set). Where
+    torque offsets) and the next ``state``, an array ``(n_envs, STATE_SIZE)``: seconds since the gait began
+    (the episode's start, or the ground-sensing law's restart), the stance leg (0 right, 1 left), seconds in the
+    current swing state, the swing state (0, 1), the speed error's integral (m; 0 unless ``k_speed_integral``
+    is set), then the law's rows (``baselines.ground_sensing``; zeros without it). Where
     ``episode_start`` is True the state restarts; ``predict(obs)`` without a state keeps its own (a plain
     loop walks; call :meth:`reset` between episodes).
 
     :param env: the env it acts in (HumanoidWalkEnv in ``control="pd"`` with the humanoid17_v1 body, wrapped
         or not, or a VecEnv of them)
-    :param gains: every setting (:class:`BalancedGaitGains`); None: the tuned ones for the env's ground
-        (:meth:`BalancedGaitGains.for_friction`)
+    :param gains: every setting (:class:`BalancedGaitGains`, or a name of :meth:`BalancedGaitGains.named`);
+        None: the defaults with the ground-sensing law, which switches to :data:`SLIPPERY_GAINS` when it senses
+        the stance foot slide (``baselines.ground_sensing``). It never reads the simulator's friction.
     :param target_speed: forward speed to walk at, m/s (> 0); also settable per step (``set_command``);
         None: the gains' ``default_speed``
     :param heading: direction to walk in, rad (0: +x)
+    :param sensing: the ground-sensing law (:class:`baselines.ground_sensing.GroundSensing`, a mapping of its
+        settings, True or False); None: on when ``gains`` is None, off when gains are given (told)
     """
 
     #: What ``set_command`` takes (a learner's actions): m/s, rad, and offsets (rad) added to the
@@ -311,11 +332,16 @@ class BalancedGait:
         gains: BalancedGaitGains | None = None,
         target_speed: float | None = None,
         heading: float = 0.0,
+        sensing: ground_sensing.GroundSensing | Mapping[str, Any] | bool | None = None,
     ) -> None:
         read = _reader(env)
-        self.gains = gains if gains is not None else BalancedGaitGains.for_friction(float(read("ground_friction")))
+        # Nothing of the simulator's ground is read: with no gains, the law senses it from the observation.
+        self.sensing = ground_sensing.GroundSensing.of(gains is None if sensing is None else sensing)
+        self.gains = BalancedGaitGains.named(gains) if isinstance(gains, str) else gains
+        self.gains = BalancedGaitGains() if self.gains is None else self.gains
         if not isinstance(self.gains, BalancedGaitGains):
-            raise ValueError(f"gains must be a BalancedGaitGains, got {type(self.gains).__name__}")
+            raise ValueError(f"gains must be a BalancedGaitGains or a name, got {type(self.gains).__name__}")
+        self.slip_gains = SLIPPERY_GAINS  # what the law switches to
         control = read("control")
         if control != "pd":
             raise ValueError(
@@ -400,7 +426,8 @@ class BalancedGait:
         """The gait's phase in [0, 1) for a state ``predict`` returned (first env): 0-0.5 while the right
         leg stands, 0.5-1 while the left does, each half by its time in swing (``max_swing_seconds``)."""
         s = np.asarray(state, dtype=np.float64).reshape(-1, STATE_SIZE)[0]
-        half = min(s[_STATE_TIME] / self.gains.max_swing_seconds, 0.999) * 0.5
+        g = self.slip_gains if s[_CORE + ground_sensing.MODE] else self.gains  # the law's settings of the moment
+        half = min(s[_STATE_TIME] / g.max_swing_seconds, 0.999) * 0.5
         return (0.5 * s[_STANCE] + half) % 1.0
 
     def reset(self) -> None:
@@ -444,7 +471,11 @@ class BalancedGait:
         actions = np.empty((n, 2 * self._n), dtype=np.float32)
         new_states = np.empty_like(states)
         for i in range(n):
-            actions[i], new_states[i] = self._act(batch[i], states[i])
+            if self.sensing is None:
+                actions[i], new_states[i, :_CORE] = self._act(batch[i], states[i, :_CORE])
+                new_states[i, _CORE:] = states[i, _CORE:]
+            else:
+                actions[i], new_states[i] = ground_sensing.act_sensing(self, batch[i], states[i], _CORE)
         if plain_loop:
             self._own_state = new_states.copy()
         return (actions[0] if single else actions), new_states

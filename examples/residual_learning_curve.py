@@ -119,6 +119,12 @@ def main() -> None:
     parser.add_argument("--eval-every", type=int, default=20_000)
     parser.add_argument("--eval-seeds", type=int, nargs="+", default=[1001, 1002, 1003])
     parser.add_argument("--out", type=Path, default=Path("logs/residual"))
+    parser.add_argument(
+        "--gains", default=None,
+        help="BalancedGait's named gains (default, slippery, human_stride), told by the configuration, or 'sense' "
+        "(its ground-sensing law); default: 'slippery' on HumanoidWalkSlippery-v1, 'default' elsewhere (as the "
+        "shipped walkers were trained)",
+    )  # fmt: skip
     args = parser.parse_args()
     torch.set_num_threads(1)
 
@@ -127,6 +133,9 @@ def main() -> None:
         "reward": {"target_speed": args.target_speed, "fall_penalty": args.fall_penalty,
                    "energy_weight": args.energy_weight},
     }  # fmt: skip
+    gains = args.gains if args.gains is not None else ("slippery" if "Slippery" in args.env else "default")
+    if gains != "sense":
+        wrapper["controller_kwargs"] = {"gains": gains}
     run = args.out / args.algo / f"{args.env}_{args.seed + 1}"
     (run / args.env).mkdir(parents=True, exist_ok=True)
     venv = VecNormalize(

@@ -125,7 +125,9 @@ def _balanced_gait(venv: VecEnv, settings: RunSettings, seed: int | None, tb: st
     kwargs = dict(settings.algo_kwargs)
     gains = kwargs.pop("gains", None)
     try:
-        return BalancedGait(venv, gains=BalancedGaitGains(**gains) if gains else None, **kwargs)
+        # gains: a mapping of BalancedGaitGains' fields, or a name ("slippery"); none: it senses the ground.
+        told = BalancedGaitGains(**gains) if isinstance(gains, dict) and gains else (gains or None)
+        return BalancedGait(venv, gains=told, **kwargs)
     except (TypeError, ValueError) as error:
         raise UsageError(f"--hyperparams: balanced-gait rejects {settings.algo_kwargs}: {error}") from error
 

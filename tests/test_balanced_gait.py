@@ -13,6 +13,7 @@ from stable_baselines3.common.env_util import make_vec_env
 
 import humanoid_walk_env  # noqa: F401  (registers the ids)
 from baselines import BalancedGait, BalancedGaitGains
+from baselines.balanced_gait import STATE_SIZE
 
 
 def walk_eight_seconds(seed: int, **gait_kwargs) -> dict:
@@ -66,7 +67,7 @@ def test_plain_loop_and_vec_env_batch_give_the_same_actions():
     batch = []
     for _ in range(40):
         actions, state = batch_gait.predict(obs, state, episode_start=start)
-        assert actions.shape == (2, 34) and state.shape == (2, 5)
+        assert actions.shape == (2, 34) and state.shape == (2, STATE_SIZE)
         batch.append(actions[0])
         start = np.zeros(2, dtype=bool)
         obs, *_ = venv.step(actions)
@@ -114,11 +115,14 @@ def test_commands_steer_it_and_bad_ones_raise():
             gait.set_command(bad)
 
 
-def test_one_controller_serves_both_grounds_with_settings_chosen_by_friction():
+def test_one_controller_serves_both_grounds_told_or_sensing():
     from baselines.balanced_gait import SLIPPERY_GAINS
 
-    slippery = BalancedGait(gym.make("HumanoidWalkSlippery-v1", **BalancedGait.env_kwargs(SLIPPERY_GAINS)))
-    assert slippery.gains is SLIPPERY_GAINS and slippery.target_speed == SLIPPERY_GAINS.default_speed
-    assert BalancedGait(gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())).gains == BalancedGaitGains()
+    env = gym.make("HumanoidWalkSlippery-v1", **BalancedGait.env_kwargs(SLIPPERY_GAINS))
+    told = BalancedGait(env, gains="slippery")
+    assert told.gains is SLIPPERY_GAINS and told.target_speed == SLIPPERY_GAINS.default_speed and told.sensing is None
+    sensing = BalancedGait(env)  # not told: the defaults until it senses the slip (tests/test_ground_sensing.py)
+    assert sensing.gains == BalancedGaitGains() and sensing.slip_gains is SLIPPERY_GAINS and sensing.sensing
+    assert BalancedGaitGains.for_friction(0.1) is SLIPPERY_GAINS  # the helper for a user who knows the ground
     with pytest.warns(UserWarning, match="servo gains"):
         BalancedGait(gym.make("HumanoidWalk-v1", control="pd"))  # the env's default servos, not the tuned ones

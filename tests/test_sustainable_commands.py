@@ -23,7 +23,9 @@ def make(env_id: str) -> gym.Env:
     return gym.make(env_id, **BalancedGait.env_kwargs())
 
 
-@pytest.mark.parametrize("env_id, speed", [("HumanoidWalk-v1", 1.0), ("HumanoidWalkSlippery-v1", 0.5)])
+# On the slippery ground BalancedGait starts with its defaults too (it senses the ground; commands are relative to
+# the defaults' speed, which its law scales once it senses slip).
+@pytest.mark.parametrize("env_id, speed", [("HumanoidWalk-v1", 1.0), ("HumanoidWalkSlippery-v1", 1.0)])
 def test_sustainable_command_zero_is_balanced_gait_on_each_ground(env_id, speed):
     env = wrap_gait_commands(make(env_id), commands="sustainable", decision_interval=10)
     assert len(env.commands) == len(BALANCED_COMMAND_SETS["sustainable"])

@@ -12,6 +12,8 @@ env_wrapper:
       target_speed: 1.8
       fall_penalty: 5.0
       energy_weight: 0.0
+    controller_kwargs:
+      gains: default
 env_kwargs:
   control: pd
   pd_kp:

@@ -12,6 +12,8 @@ env_wrapper:
       target_speed: 0.8
       fall_penalty: 5.0
       energy_weight: 0.0
+    controller_kwargs:
+      gains: slippery
 env_kwargs:
   control: pd
   pd_kp:
