@@ -101,6 +101,8 @@ class BalancedGaitGains:
     :param k_speed_integral: integral speed term: the swing thigh reaches further by this much per metre that
         the walk has run ahead of the target speed (rad/m), so the commanded speed is what it walks
     :param speed_integral_limit: the integral's bound (m, either way), so a fall or a start-up does not wind it up
+    :param speed_integral_behind: the share of that bound the integral may reach behind the target (0..1): 0 lets
+        it only brake a walk that runs ahead (slow commands), so it never quickens the steps of a fast one
     :param use_hip_yaw: hold the heading with hip_z; False holds hip_z at 0 (the body as if it had no hip
         yaw: what the joint buys is measured this way)
     :param kp: servo stiffness by joint-name part, N*m/rad (``env_kwargs`` gives it to the env)
@@ -142,6 +144,7 @@ class BalancedGaitGains:
     step_width: float = 0.0
     k_speed_integral: float = 0.0
     speed_integral_limit: float = 0.5
+    speed_integral_behind: float = 1.0
     use_hip_yaw: bool = True
     kp: Mapping[str, float] = dataclasses.field(default_factory=lambda: dict(SERVO_KP))
     kd: Mapping[str, float] = dataclasses.field(default_factory=lambda: dict(SERVO_KD))
@@ -164,7 +167,7 @@ class BalancedGaitGains:
                      "stance_push_after", "step_width", "speed_integral_limit"):  # fmt: skip
             if getattr(self, name) < 0:
                 raise ValueError(f"BalancedGaitGains.{name} must be >= 0, got {getattr(self, name)!r}")
-        for name in ("swing_comp", "hip_damping_cancel"):
+        for name in ("swing_comp", "hip_damping_cancel", "speed_integral_behind"):
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise ValueError(f"BalancedGaitGains.{name} must be in [0, 1], got {getattr(self, name)!r}")
         for name in ("kp", "kd"):
@@ -533,7 +536,8 @@ class BalancedGait:
                 lift = max(lift + g.swing_seconds_per_speed * self.target_speed, self.dt)
             if g.k_speed_integral != 0.0:
                 limit = g.speed_integral_limit
-                speed_integral = min(max(speed_integral + (v_fwd - self.target_speed) * self.dt, -limit), limit)
+                low = -limit * g.speed_integral_behind
+                speed_integral = min(max(speed_integral + (v_fwd - self.target_speed) * self.dt, low), limit)
                 s_next[_SPEED_INTEGRAL] = speed_integral
             if swing_state == 0 and state_time >= lift:
                 swing_state = 1
