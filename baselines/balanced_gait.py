@@ -37,6 +37,7 @@ from stable_baselines3.common.vec_env import VecEnv
 
 from baselines import ground_sensing
 from baselines._observations import observation_batch
+from baselines.push_recovery import PushRecovery, recovery_of
 from humanoid_walk_env import pd_servos
 from humanoid_walk_env.walk_env import JOINT_VELOCITY_SCALE
 
@@ -323,6 +324,8 @@ class BalancedGait:
     :param heading: direction to walk in, rad (0: +x)
     :param sensing: the ground-sensing law (:class:`baselines.ground_sensing.GroundSensing`, a mapping of its
         settings, True or False); None: on when ``gains`` is None, off when gains are given (told)
+    :param recovery: push recovery (:class:`~baselines.push_recovery.PushRecovery`, a mapping of its settings,
+        True for its defaults); None or False: none (it acts only outside the unperturbed walk's envelope)
     """
 
     #: What ``set_command`` takes (a learner's actions): m/s, rad, and offsets (rad) added to the
@@ -336,8 +339,10 @@ class BalancedGait:
         target_speed: float | None = None,
         heading: float = 0.0,
         sensing: ground_sensing.GroundSensing | Mapping[str, Any] | bool | None = None,
+        recovery: PushRecovery | Mapping[str, Any] | bool | None = None,
     ) -> None:
         read = _reader(env)
+        self.recovery = recovery_of(recovery)
         # Nothing of the simulator's ground is read: with no gains, the law senses it from the observation.
         self.sensing = ground_sensing.GroundSensing.of(gains is None if sensing is None else sensing)
         self.gains = BalancedGaitGains.named(gains) if isinstance(gains, str) else gains
@@ -530,6 +535,7 @@ class BalancedGait:
             s_next[_SWING_STATE] = 0.0
         else:
             state_time = state_time + self.dt
+            adj = self._recovery_step(v_fwd, v_lat, d_lat, stance)  # None inside the unperturbed walk's envelope
             # A sideways push (fast lateral motion) lengthens the lift, so the foot is not set down too soon.
             lift = g.swing_seconds + g.swing_extend * max(0.0, abs(v_lat) - g.swing_extend_above)
             if g.swing_seconds_per_speed != 0.0:
@@ -539,6 +545,10 @@ class BalancedGait:
                 low = -limit * g.speed_integral_behind
                 speed_integral = min(max(speed_integral + (v_fwd - self.target_speed) * self.dt, low), limit)
                 s_next[_SPEED_INTEGRAL] = speed_integral
+            if adj is not None:
+                lift = max(lift + adj.lift, self.dt)
+                if adj.touchdown and state_time >= self.recovery.touchdown_after:
+                    lift = 0.0  # set the swing foot down now: the other leg steps next
             if swing_state == 0 and state_time >= lift:
                 swing_state = 1
             touched = contact[swing] and swing_state == 1
@@ -548,10 +558,15 @@ class BalancedGait:
                 ankle = _ankle_from_com(self._chain, rot, qn, stance)
                 d_fwd = -(ch * ankle[0] + sh * ankle[1])
                 d_lat = -(-sh * ankle[0] + ch * ankle[1])
+                adj = self._recovery_step(v_fwd, v_lat, d_lat, stance)
             s_next[_STANCE], s_next[_STATE_TIME], s_next[_SWING_STATE] = stance, state_time, swing_state
             k = int(swing_state)
             w = (wx, wy, wz)
-            self._stance_leg(targets, offsets, q, qd, stance, roll, pitch, roll, pitch - lean, heading_error, w)
+            if adj is None:
+                self._stance_leg(targets, offsets, q, qd, stance, roll, pitch, roll, pitch - lean, heading_error, w)
+            else:
+                errors = adj.torso_gain * roll, adj.torso_gain * (pitch - lean - adj.lean)
+                self._stance_leg(targets, offsets, q, qd, stance, roll, pitch, *errors, heading_error, w)
             if g.stance_push != 0.0 and state_time >= g.stance_push_after:
                 targets[j[f"{_SIDES[stance]}_ankle_y"]] += g.stance_push  # late stance: push off (toe down)
             # Swing thigh's world angles, SIMBICON's placement law, in the heading frame.
@@ -565,6 +580,8 @@ class BalancedGait:
             if g.step_width != 0.0:
                 # The swing foot half the width out from the hip line: an angle over the leg's length.
                 lateral -= outward * 0.5 * g.step_width / self._leg_length
+            if adj is not None:  # the capture point's shift beyond the envelope's
+                sagittal, lateral = max(sagittal + adj.sagittal, -adj.max_reach), lateral + adj.lateral
             if state_time < g.double_seconds:
                 # Double support: the trailing leg stays down and pushes off before it lifts.
                 name = _SIDES[swing]
@@ -585,6 +602,11 @@ class BalancedGait:
         action[: self._n] = np.clip((targets - self._mid) / self._half, -1.0, 1.0)
         action[self._n :] = np.clip(offsets / self._limits, -1.0, 1.0)
         return action, s_next
+
+    def _recovery_step(self, v_fwd: float, v_lat: float, d_lat: float, stance: int):
+        if self.recovery is None:
+            return None
+        return self.recovery.assess(v_fwd - self.target_speed, v_lat, d_lat, stance == _LEFT)
 
     def _stance_leg(self, targets, offsets, q, qd, side, roll, pitch, roll_error, pitch_error, heading_error, w):
         """The stance leg turns the torso (pitch, roll, yaw errors) through its hip; knee and foot hold."""

@@ -77,7 +77,7 @@ class AgentSource:
 
 def agent_source(
     algo: str, env_id: str, folder: str, exp_id: int, overrides: Mapping[str, Any], seed: int = 0,
-    balance_assist: bool | None = True,
+    balance_assist: bool | None = True, hyperparams: Mapping[str, Any] | None = None,
 ) -> AgentSource:  # fmt: skip
     """Where an agent comes from: a learner's run folder (``train``'s), or a fixed policy's settings.
 
@@ -88,6 +88,8 @@ def agent_source(
     :param overrides: env kwargs over the run's
     :param seed: seed of a fixed policy that draws random numbers
     :param balance_assist: the aid forced on or off; None: as the run and the overrides say
+    :param hyperparams: a fixed policy's settings over its YAML entry (``--hyperparams``; a learner's come from its
+        run)
     """
     from humanoid_walk_cli.enjoy import find_run, load_agent, read_config
     from humanoid_walk_cli.train import TrainConfig, prepare
@@ -95,13 +97,16 @@ def agent_source(
     spec = get_algo(algo)
     aid = {} if balance_assist is None else {"balance_assist": balance_assist}
     if spec.learner:
+        if hyperparams:
+            raise UsageError(f"--hyperparams: {algo} is loaded from its run; only fixed policies take settings here")
         run_dir = find_run(folder, algo, env_id, exp_id)
         config = read_config(run_dir, env_id)
         env_kwargs = {**(config.get("env_kwargs") or {}), **overrides, **aid}
         load = lambda env: load_agent(spec, run_dir, env_id, config, env)  # noqa: E731
         stats = stats_path(run_dir, env_id) if used_normalize(config) else None
         return AgentSource(env_kwargs, config.get("env_wrapper"), load, True, stats)
-    run = prepare(TrainConfig(algo=algo, env_id=env_id, env_kwargs=dict(overrides)))
+    config = TrainConfig(algo=algo, env_id=env_id, env_kwargs=dict(overrides), hyperparams=dict(hyperparams or {}))
+    run = prepare(config)
     build = lambda env: spec.build(env, run.settings, seed, None)  # noqa: E731
     return AgentSource({**run.env_kwargs, **aid}, run.settings.env_wrapper, build, False)
 

@@ -38,6 +38,10 @@ def add_robustness_parser(sub: Any) -> None:
     p.add_argument("-j", "--jobs", type=int, default=1, help="worker processes, one seed each (default 1)")
     p.add_argument("-o", "--out", default="robustness", help="output folder (default: robustness)")
     p.add_argument(
+        "--hyperparams", nargs="+", metavar="KEY:VALUE", default=None,
+        help="a fixed policy's settings over its YAML entry, e.g. recovery:true (BalancedGait's push recovery)",
+    )  # fmt: skip
+    p.add_argument(
         "--env-kwargs", nargs="+", metavar="KEY:VALUE", default=None,
         help="env keyword arguments over the run's (the aid is off unless assist:true)",
     )  # fmt: skip
@@ -60,7 +64,7 @@ def protocol_of(args: argparse.Namespace) -> Protocol:
 
 def robustness_of(
     algos: Sequence[str], env_id: str, protocol: Protocol, folder: str = "logs", exp_id: int = 0,
-    overrides: dict[str, Any] | None = None, jobs: int = 1,
+    overrides: dict[str, Any] | None = None, jobs: int = 1, hyperparams: dict[str, Any] | None = None,
 ) -> list[TrialResult]:  # fmt: skip
     """Every agent's episodes.
 
@@ -71,10 +75,11 @@ def robustness_of(
     :param exp_id: the run number
     :param overrides: env kwargs
     :param jobs: worker processes
+    :param hyperparams: fixed policies' settings over their YAML entries
     """
     out: list[TrialResult] = []
     for algo in algos:
-        spec = AgentSpec(algo, env_id, folder, exp_id, dict(overrides or {}))
+        spec = AgentSpec(algo, env_id, folder, exp_id, dict(overrides or {}), hyperparams=dict(hyperparams or {}))
         out += run_protocol(spec, protocol, jobs, report=_progress(algo, len(protocol.seeds)))
     return out
 
@@ -123,7 +128,8 @@ def run_robustness_command(args: argparse.Namespace, argv: Sequence[str] = ()) -
     protocol = protocol_of(args)
     overrides = normalise_env_kwargs(parse_key_values(args.env_kwargs, "--env-kwargs"))
     aid = "aided" if overrides.get("balance_assist") else "no aid"
-    results = robustness_of(args.algo, args.env, protocol, args.folder, args.exp_id, overrides, args.jobs)
+    hyperparams = parse_key_values(args.hyperparams, "--hyperparams")
+    results = robustness_of(args.algo, args.env, protocol, args.folder, args.exp_id, overrides, args.jobs, hyperparams)
     header = f"Command: `humanoid-walk {' '.join(argv)}`" if argv else ""
     written = write_robustness_outputs(results, protocol, pathlib.Path(args.out), header, aid)
     for algo in args.algo:

@@ -118,6 +118,7 @@ class AgentSpec:
     :param exp_id: the run number (0: the latest)
     :param overrides: env kwargs over the run's (``balance_assist`` False unless they say otherwise)
     :param agent_seed: seed of a fixed policy that draws random numbers
+    :param hyperparams: a fixed policy's settings over its YAML entry (e.g. BalancedGait's ``recovery``)
     """
 
     algo: str
@@ -126,6 +127,7 @@ class AgentSpec:
     exp_id: int = 0
     overrides: Mapping[str, Any] = field(default_factory=dict)
     agent_seed: int = 0
+    hyperparams: Mapping[str, Any] = field(default_factory=dict)
 
 
 def seed_results(spec: AgentSpec, protocol: Protocol, seed: int) -> list[TrialResult]:
@@ -143,7 +145,9 @@ def seed_results(spec: AgentSpec, protocol: Protocol, seed: int) -> list[TrialRe
         from humanoid_walk_cli.ladder_cmd import agent_source
 
     overrides = {"balance_assist": False, **spec.overrides}  # the lab measures the agent alone, unless told
-    source = agent_source(spec.algo, spec.env_id, spec.folder, spec.exp_id, overrides, spec.agent_seed, None)
+    source = agent_source(
+        spec.algo, spec.env_id, spec.folder, spec.exp_id, overrides, spec.agent_seed, None, dict(spec.hyperparams)
+    )
     nominal_env = source.play_env(make_env(spec.env_id, source.env_kwargs, source.env_wrapper))
     try:
         agent = source.build(nominal_env)
