@@ -178,8 +178,8 @@ class BalancedGaitGains:
 
     @classmethod
     def human_stride(cls) -> BalancedGaitGains:
-        """The human stride (issue 20): longer, slower steps that grow with speed, late-stance push-off, a
-        step width and an integral speed term; target 1.4 m/s. Chosen by name only: the defaults stay the
+        """The human stride (issue 20): longer, slower steps whose length and swing time grow with the target
+        speed (default 1.4 m/s), a torso that leans more with speed. Chosen by name only: the defaults stay the
         short quick steps learners were trained over (docs/balanced_gait.md, "The human stride")."""
         return HUMAN_STRIDE_GAINS
 
@@ -223,12 +223,14 @@ SLIPPERY_GAINS = BalancedGaitGains(
 
 
 #: The human stride (:meth:`BalancedGaitGains.human_stride`): swing time and reach grow with the target speed;
-#: found by hand and a local search from the defaults (examples/stride_search.py, docs/balanced_gait.md),
-#: on reset seeds 100-104, which the evaluation leaves out.
+#: found by a separable CMA-ES from an earlier local search's result (examples/stride_search.py cmaes,
+#: docs/balanced_gait.md), on reset seeds 100-104, which the evaluation leaves out.
 HUMAN_STRIDE_GAINS = BalancedGaitGains(
-    default_speed=1.3, swing_seconds=0.11, swing_seconds_per_speed=0.15, max_swing_seconds=0.61, push_off=0.0192,
-    swing_hip=(-0.47, -0.22), swing_hip_per_speed=0.2019, c_d=0.2551, c_v=0.221, c_d_lateral=0.5107,
-    swing_knee=(-1.11, -0.15), stance_knee=-0.151, swing_ankle=(-0.41, -0.22), lean_per_speed=0.143,
+    default_speed=1.4, swing_seconds=0.1288, swing_seconds_per_speed=0.07295, max_swing_seconds=0.6009,
+    double_seconds=0.02831, swing_hip=(-0.4784, -0.2265), swing_hip_per_speed=0.1689, c_d=0.2629, c_v=0.2206,
+    c_d_lateral=0.461, c_v_lateral=0.2195, swing_knee=(-1.194, -0.15), stance_knee=-0.1358,
+    swing_ankle=(-0.3682, -0.1878), stance_ankle=0.03603, lean=-0.06674, lean_per_speed=0.1353, k_torso=1.057,
+    kd_torso=41.1, hip_damping_cancel=0.3318,
 )  # fmt: skip
 
 

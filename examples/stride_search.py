@@ -56,6 +56,8 @@ CMA_SETTINGS = (
     ("swing_comp", None, 0.05, 0.0, 1.0), ("k_speed_integral", None, 0.1, 0.0, 2.0),
     ("stance_push", None, 0.03, -0.3, 0.3), ("step_width", None, 0.02, 0.0, 0.2),
     ("speed_integral_limit", None, 0.05, 0.02, 1.0), ("speed_integral_behind", None, 0.1, 0.0, 1.0),
+    ("swing_knee", 1, 0.05, -0.8, 0.0), ("swing_hip_lateral", 0, 0.02, -0.3, 0.1),
+    ("swing_hip_lateral", 1, 0.02, -0.3, 0.1),
 )  # fmt: skip
 
 
@@ -95,7 +97,7 @@ def cmaes(args: argparse.Namespace) -> None:
                 if runs[-1]["fell"] and runs[-1]["steps"] < args.steps // 2 and speed == args.speeds[0]:
                     break
             n_runs = len(args.speeds) * len(seeds)
-            value = score(runs, args.steps, stride_per_speed=0.45) * len(runs) / n_runs
+            value = score(runs, args.steps, 0.45, args.cadence_weight) * len(runs) / n_runs
             value -= 100.0 * (n_runs - len(runs)) / n_runs  # the runs not made count as early falls
             costs.append(-value)
             line = {"generation": generation, "candidate": k, "seeds": seeds, "score": value, "runs": runs,
@@ -168,11 +170,12 @@ def evaluate(
     return out
 
 
-def score(runs: list[dict], steps: int, stride_per_speed: float | None = None) -> float:
+def score(runs: list[dict], steps: int, stride_per_speed: float | None = None, cadence_weight: float = 0.2) -> float:
     """Higher is better: no fall first, then speed on target, cadence <= 118, long steps, cost, no sideways drift.
 
     :param stride_per_speed: the step length asked for, metres per m/s of command (None: 0.22 + 0.32 v, the
         local search's)
+    :param cadence_weight: the cost of each step/min above 118
     """
     total = 0.0
     for r in runs:
@@ -180,7 +183,7 @@ def score(runs: list[dict], steps: int, stride_per_speed: float | None = None) -
             total += -100.0 + 50.0 * r["steps"] / steps
             continue
         total -= 20.0 * abs(r["velocity"] / r["speed"] - 1.0)
-        total -= 0.2 * max(0.0, r["cadence"] - 118.0)
+        total -= cadence_weight * max(0.0, r["cadence"] - 118.0)
         wanted = 0.22 + 0.32 * r["speed"] if stride_per_speed is None else stride_per_speed * r["speed"]
         total -= 30.0 * max(0.0, wanted - (r["step_length"] or 0.0))  # 0.67 m (0.63 m) at 1.4 m/s
         total -= 2.0 * max(0.0, (r["cot"] if math.isfinite(r["cot"]) else 5.0) - 0.7)
@@ -269,6 +272,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--trials", type=int, default=40)
     parser.add_argument("--generations", type=int, default=12, help="cmaes: generations")
     parser.add_argument("--popsize", type=int, default=10, help="cmaes: candidates per generation")
+    parser.add_argument("--cadence-weight", type=float, default=0.2, help="cmaes: score lost per step/min above 118")
     parser.add_argument("--sigma", type=float, default=0.6, help="cmaes: first step size, in CMA_SETTINGS' units")
     parser.add_argument("--rng", type=int, default=0)
     parser.add_argument("--size", type=float, default=1.0, help="scale of the perturbations")

@@ -11,23 +11,23 @@ import pytest
 
 import humanoid_walk_env  # noqa: F401  (registers the ids)
 from baselines import BalancedGait, BalancedGaitGains
-from humanoid_walk_env.metrics import run_policy
+from humanoid_walk_sb3.runner import run_policy
 
 
-def test_the_human_stride_walks_ten_metres_at_1_3_m_s_with_long_steps():
-    # The issue asks for 1.4 m/s; there the stride falls on 2 of 3 fresh seeds within 16.7 s (docs/balanced_gait.md),
-    # so the test holds what it does: its own target, 1.3 m/s, on reset seed 0 (not one of the search's 100-104).
+def test_the_human_stride_walks_ten_metres_at_1_4_m_s_with_long_steps():
+    # Issue 20's test: >= 10 m at 1.4 m/s with cadence <= 135, test-sized (11 s, the start-up included), on reset
+    # seed 0 (not one of the search's 100-104), no aid.
     gains = BalancedGaitGains.human_stride()
-    assert gains.default_speed == 1.3
+    assert gains.default_speed == 1.4
     env = gym.make("HumanoidWalk-v1", max_episode_steps=660, **BalancedGait.env_kwargs(gains))
     assert not env.unwrapped.balance_assist
     metrics = run_policy(BalancedGait(env, gains=gains), env, n_steps=660, seed=0)
     env.close()
     episode = metrics.episodes[0]
     assert not episode.fell and episode.length == 660
-    assert episode.distance >= 10.0  # 11 s, the start-up included
+    assert episode.distance >= 10.0
     gait = episode.gait
-    assert gait.gait == "walk" and gait.cadence <= 135.0 and gait.step_length >= 0.45  # the defaults: 290, 0.21 m
+    assert gait.gait == "walk" and gait.cadence <= 135.0 and gait.step_length >= 0.5  # the defaults: 290, 0.21 m
 
 
 def test_the_defaults_keep_every_stride_option_off():
