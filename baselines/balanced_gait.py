@@ -222,6 +222,15 @@ SLIPPERY_GAINS = BalancedGaitGains(
 )  # fmt: skip
 
 
+#: For a slip sensed in mid-walk (the ground-sensing law, ``baselines.ground_sensing``): ``SLIPPERY_GAINS`` with
+#: longer swings, more placement on the offset and a stiffer, more toe-down stance, for the seconds in which the
+#: body still moves at about 1 m/s onto ice; found by a local search on the ice (friction 0.1 from 5 s to 10 s,
+#: reset seeds 0-9 of HumanoidWalk-v1). Friction 0.1 from the start keeps ``SLIPPERY_GAINS`` (these fall there).
+ICE_GAINS = dataclasses.replace(
+    SLIPPERY_GAINS, max_swing_seconds=0.4881, c_d=0.158, stance_knee=-0.1453, stance_ankle=0.1408,
+)  # fmt: skip
+
+
 #: The human stride (:meth:`BalancedGaitGains.human_stride`): swing time and reach grow with the target speed;
 #: found by a separable CMA-ES from an earlier local search's result (examples/stride_search.py cmaes,
 #: docs/balanced_gait.md), on reset seeds 100-104, which the evaluation leaves out.
@@ -351,7 +360,8 @@ class BalancedGait:
         self.gains = BalancedGaitGains() if self.gains is None else self.gains
         if not isinstance(self.gains, BalancedGaitGains):
             raise ValueError(f"gains must be a BalancedGaitGains or a name, got {type(self.gains).__name__}")
-        self.slip_gains = SLIPPERY_GAINS  # what the law switches to
+        self.slip_gains = SLIPPERY_GAINS  # what the law switches to on a slip in the first step
+        self.ice_gains = ICE_GAINS  # ... and on one in mid-walk
         control = read("control")
         if control != "pd":
             raise ValueError(
@@ -436,7 +446,7 @@ class BalancedGait:
         """The gait's phase in [0, 1) for a state ``predict`` returned (first env): 0-0.5 while the right
         leg stands, 0.5-1 while the left does, each half by its time in swing (``max_swing_seconds``)."""
         s = np.asarray(state, dtype=np.float64).reshape(-1, STATE_SIZE)[0]
-        g = self.slip_gains if s[_CORE + ground_sensing.MODE] else self.gains  # the law's settings of the moment
+        g = ground_sensing.gains_of(self, s[_CORE + ground_sensing.MODE])  # the law's settings of the moment
         half = min(s[_STATE_TIME] / g.max_swing_seconds, 0.999) * 0.5
         return (0.5 * s[_STANCE] + half) % 1.0
 

@@ -12,14 +12,16 @@ has stood ``min_stance_seconds``). A foot that grips does not move then; one tha
   1.0-0.2 the foot's speed is below 1 mm/s there; on 0.1 the foot slides outward (and a little back) at
   0.05-0.25 m/s (probed on reset seeds 0-9), so ``probe_speed`` can be low; ``probe_samples`` in a row, and
   only outward or backward, so that a twitch of the leg is not a slip;
-- **every later stance**: the foot's backward speed (against the heading) above ``slip_speed``, or its
-  sideways speed above ``slip_speed_lateral``, for ``slip_samples`` samples in a row (on friction 1.0 the
-  backward speed stays below 0.35 m/s over seeds 0-9, 16.7 s; on friction 0.1 it passes 0.4 m/s
-  0.8 s in and reaches 1.4-3 m/s).
+- **every later stance**: the forward speed of the sole's bearing corner (a heel rolls onto the sole, it does
+  not slide) above ``slip_speed`` for ``slip_samples`` samples in a row within one stance, the landing's
+  impact left out (``min_stance_seconds``): a foot set down ahead on ice keeps going. On friction 1.0 no more
+  than one sample in a row passes 0.2 m/s (reset seeds 0-9 but seed 8, whose foot slides 6 cm 1.3 s before
+  the default gait falls there); on the ice it fires 0.1-0.8 s after the ice begins.
 
-When it senses slip it takes ``slip_gains`` (``SLIPPERY_GAINS``; the target speed scaled by their default speed
-over the grip settings', 1.0 -> 0.5 m/s) and, with ``restart=True``, starts the gait again from standing (both
-feet down, the weight shift, the first step), as a person stops on ice before walking on. After
+When it senses slip in the first step it takes ``slip_gains`` (``SLIPPERY_GAINS``; the target speed scaled by
+their default speed over the grip settings', 1.0 -> 0.5 m/s) and, with ``restart=True``, starts the gait again
+from standing (both feet down, the weight shift, the first step), as a person stops on ice before walking on. In
+mid-walk it takes ``ice_gains`` (``ICE_GAINS``) and brings the target speed down at ``slow_down``. After
 ``grip_seconds`` in which no loaded flat sample passed ``grip_speed`` it takes the grip settings back
 (hysteresis: the thresholds to return are lower than those to leave).
 
@@ -36,10 +38,11 @@ from typing import Any
 
 import numpy as np
 
-#: Rows the law adds to BalancedGait's state per env: the mode (0 grip settings, 1 slip settings), the
-#: slip samples in a row, the seconds of grip so far in slip mode, and how often it has switched to slip.
-SENSE_ROWS = 4
-MODE, SLIP_RUN, GRIP_TIME, FIRES = range(SENSE_ROWS)
+#: Rows the law adds to BalancedGait's state per env: the mode (0 grip settings, 1 slip settings after a slip in
+#: the first step, 2 ice settings after one in mid-walk), the slip samples in a row, the seconds of grip so far in
+#: slip mode, how often it has switched to slip, and the seconds since it last did.
+SENSE_ROWS = 5
+MODE, SLIP_RUN, GRIP_TIME, FIRES, SINCE = range(SENSE_ROWS)
 
 
 @dataclass(frozen=True)
@@ -57,30 +60,38 @@ class GroundSensing:
     :param max_tilt: the sole's tilt from level (rad) up to which the foot counts as flat
     :param grip_speed: in slip mode, a loaded flat sample above this horizontal speed restarts the grip clock
     :param grip_seconds: seconds of grip (no such sample) after which the grip settings come back
-    :param restart: on a slip, start the gait again from standing with the slip settings (False: switch the
-        settings in mid-stride)
+    :param restart: on a slip in the first step, start the gait again from standing with the slip settings
+        (False: switch the settings in mid-stride)
+    :param restart_walking: the same on a slip in a later stance
+    :param max_lateral_speed: the mid-walk test waits while the torso moves sideways faster than this (m/s): a
+        foot that slides under a sideways push slides because of the push, not the ground
+    :param slow_down: after a slip in a later stance, the target speed comes down from the commanded one to the
+        slip settings' at this rate, m/s per s (None: at once)
     """
 
     probe_speed: float = 0.05
     probe_samples: int = 2
     probe_window: float = 0.1
-    slip_speed: float | None = None
+    slip_speed: float | None = 0.2
     slip_speed_lateral: float | None = None
-    slip_samples: int = 1
+    slip_samples: int = 3
     min_stance_seconds: float = 0.03
     max_tilt: float = 0.15
     grip_speed: float = 0.15
-    grip_seconds: float = 4.0
+    grip_seconds: float = 3.0
     restart: bool = True
+    restart_walking: bool = False
+    slow_down: float | None = 0.3
+    max_lateral_speed: float = 0.5
 
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.name == "restart":
+            if f.name in ("restart", "restart_walking"):
                 if not isinstance(value, bool):
-                    raise ValueError(f"GroundSensing.restart must be True or False, got {value!r}")
+                    raise ValueError(f"GroundSensing.{f.name} must be True or False, got {value!r}")
                 continue
-            if f.name in ("slip_speed", "slip_speed_lateral") and value is None:
+            if f.name in ("slip_speed", "slip_speed_lateral", "slow_down") and value is None:
                 continue
             if f.name in ("slip_samples", "probe_samples"):
                 if isinstance(value, bool) or not isinstance(value, int) or value < 1:
@@ -200,6 +211,7 @@ def sense(
     stance_time: float,
     dt: float,
     stance: int = 1,
+    lateral_speed: float = 0.0,
 ) -> bool:
     """One control step of the law: update ``rows`` (its :data:`SENSE_ROWS` of the state) in place.
 
@@ -211,32 +223,48 @@ def sense(
     :param stance_time: seconds into the current stance
     :param dt: the control step, s
     :param stance: the stance side (0 right, 1 left): which way is outward
+    :param lateral_speed: the torso's sideways speed in the heading frame, m/s
     :return: whether it switched to slip at this step (the gait restarts when ``law.restart``)
     """
     if walking_time < 0.0:
         return False
-    sampled = reading.loaded and stance_time >= law.min_stance_seconds and reading.tilt <= law.max_tilt
+    settled = reading.loaded and stance_time >= law.min_stance_seconds
+    sampled = settled and reading.tilt <= law.max_tilt
     speed = math.hypot(reading.forward, reading.lateral)
     if rows[MODE] == 0.0:
-        if not sampled:
-            return False
         probing = first_stance and stance_time <= law.probe_window
         if probing:
+            if not sampled:
+                return False
             # The weight shift drives the foot outward (and back): a slide that way, not a twitch of the leg.
             outward = reading.lateral if stance == 1 else -reading.lateral
             slipping = max(outward, -reading.forward) > law.probe_speed
         else:
-            backward = law.slip_speed is not None and -reading.forward > law.slip_speed
-            sideways = law.slip_speed_lateral is not None and abs(reading.lateral) > law.slip_speed_lateral
-            slipping = backward or sideways
+            if not reading.loaded:
+                rows[SLIP_RUN] = 0.0  # a slide counts within one stance
+                return False
+            if not settled or abs(lateral_speed) > law.max_lateral_speed:
+                return False
+            # The sole's bearing corner (a heel rolls, it does not slide), forward: a foot set down ahead on ice
+            # keeps going; on friction 1.0 no more than one sample in a row passes 0.3 m/s (seeds 0-9).
+            forward = law.slip_speed is not None and reading.sole_forward > law.slip_speed
+            sideways = law.slip_speed_lateral is not None and abs(reading.sole_lateral) > law.slip_speed_lateral
+            slipping = forward or sideways
         rows[SLIP_RUN] = rows[SLIP_RUN] + 1.0 if slipping else 0.0
         if slipping and rows[SLIP_RUN] >= (law.probe_samples if probing else law.slip_samples):
-            rows[MODE], rows[SLIP_RUN], rows[GRIP_TIME] = 1.0, 0.0, 0.0
+            rows[MODE], rows[SLIP_RUN], rows[GRIP_TIME] = (1.0 if probing else 2.0), 0.0, 0.0
             rows[FIRES] += 1.0
+            rows[SINCE] = 0.0 if not probing else 1e6  # a first-step slip restarts from standing: no slowing down
             return True
         return False
-    # In slip mode: the grip clock runs while no loaded flat sample slides.
-    rows[GRIP_TIME] = 0.0 if sampled and speed > law.grip_speed else rows[GRIP_TIME] + dt
+    rows[SINCE] += dt
+    # In slip mode: the grip clock runs while no settled sample's bearing corner slides forward past grip_speed
+    # (the mid-walk test's measure, below its threshold when grip_speed <= slip_speed) and, in the first-step mode,
+    # no flat sample's ankle moves past it.
+    sliding = settled and reading.sole_forward > law.grip_speed
+    if rows[MODE] == 1.0:
+        sliding = sliding or (sampled and speed > law.grip_speed)
+    rows[GRIP_TIME] = 0.0 if sliding else rows[GRIP_TIME] + dt
     if rows[GRIP_TIME] >= law.grip_seconds:
         rows[MODE], rows[GRIP_TIME], rows[SLIP_RUN] = 0.0, 0.0, 0.0
     return False
@@ -287,6 +315,11 @@ def _side_name(side: int) -> str:
     return "right" if side == 0 else "left"
 
 
+def gains_of(gait: Any, mode: float) -> Any:
+    """The settings of a mode: the grip settings (0), the slip settings (1), the ice settings (2)."""
+    return gait.gains if mode == 0.0 else (gait.slip_gains if mode == 1.0 else gait.ice_gains)
+
+
 def act_sensing(gait: Any, o: np.ndarray, s: np.ndarray, core: int) -> tuple[np.ndarray, np.ndarray]:
     """One control step of a BalancedGait with the law: sense, then act with the settings of the mode.
 
@@ -302,8 +335,8 @@ def act_sensing(gait: Any, o: np.ndarray, s: np.ndarray, core: int) -> tuple[np.
     rows = s[core:].copy()
     gait_state = s[:core].copy()
     ix = gait._o
-    grip, slip = gait.gains, gait.slip_gains
-    g = slip if rows[MODE] else grip
+    grip = gait.gains
+    g = gains_of(gait, rows[MODE])
     t, stance, stance_time = float(gait_state[0]), int(gait_state[1]), float(gait_state[2])
     walking_time = t - (g.stand_seconds + g.shift_seconds)
     if walking_time >= 0.0:
@@ -319,13 +352,22 @@ def act_sensing(gait: Any, o: np.ndarray, s: np.ndarray, core: int) -> tuple[np.
         )  # fmt: skip
         # The first stance (the left, as the gait begins): no swap since walking began.
         first = stance == 1 and abs(stance_time - walking_time) < 2.0 * gait.dt
-        if sense(law, rows, reading, walking_time, first, stance_time, gait.dt, stance) and law.restart:
+        ch, sh = math.cos(gait.heading), math.sin(gait.heading)
+        lateral_speed = -sh * velocity[0] + ch * velocity[1]
+        if sense(law, rows, reading, walking_time, first, stance_time, gait.dt, stance, lateral_speed) and (
+            law.restart if first else law.restart_walking
+        ):
             gait_state[:] = 0.0  # stand again, both feet down, then the weight shift and the first step
     speed = gait.target_speed
     if rows[MODE]:
         # The slip settings, the commanded speed scaled by their default speed over the grip settings' (1.0 ->
-        # 0.5 m/s): a learner's commands keep their order on either ground.
-        gait.gains, gait.target_speed = slip, speed * slip.default_speed / grip.default_speed
+        # 0.5 m/s): a learner's commands keep their order on either ground. After a slip in mid-walk the speed
+        # comes down at ``slow_down``: braking hard on ice is what throws the body.
+        slip = gains_of(gait, rows[MODE])
+        slow = speed * slip.default_speed / grip.default_speed
+        if law.slow_down is not None:
+            slow = max(slow, speed - law.slow_down * rows[SINCE])
+        gait.gains, gait.target_speed = slip, slow
     try:
         action, gait_next = gait._act(o, gait_state)
     finally:

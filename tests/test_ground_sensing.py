@@ -13,7 +13,7 @@ import pytest
 import humanoid_walk_env  # noqa: F401  (registers the ids)
 from baselines import BalancedGait, BalancedGaitGains
 from baselines import ground_sensing as gs
-from baselines.balanced_gait import _CORE, SLIPPERY_GAINS, STATE_SIZE
+from baselines.balanced_gait import _CORE, ICE_GAINS, SLIPPERY_GAINS, STATE_SIZE
 
 HIDDEN = ("ground_friction", "foot_friction")
 
@@ -75,12 +75,21 @@ def test_the_law_fires_in_the_first_step_on_ice_and_not_on_the_nominal_ground():
     assert np.array_equal(np.array(grip_actions), np.array(told_actions))  # never fired: the default actions
 
 
+def test_a_slide_in_mid_walk_takes_the_ice_settings_without_a_restart():
+    state, _ = _run({"friction_schedule": [[2.5, 0.1]]}, 3.0)  # ice from 2.5 s, walking at about 1 m/s
+    rows = state[0, _CORE:]
+    assert rows[gs.MODE] == 2.0 and rows[gs.FIRES] == 1.0 and 0.0 < rows[gs.SINCE] < 0.5
+    assert state[0, 0] == pytest.approx(3.0)  # no restart: the gait's clock runs on
+    assert gs.gains_of(BalancedGait(gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())), 2.0) is ICE_GAINS
+
+
 @pytest.mark.parametrize(
     ("kwargs", "name"),
     [
         ({"sensing": {"slip_speed": -1.0}}, "slip_speed"),
         ({"sensing": {"probe_window": float("nan")}}, "probe_window"),
         ({"sensing": {"slip_samples": 0}}, "slip_samples"),
+        ({"sensing": {"slow_down": 0.0}}, "slow_down"),
         ({"sensing": {"restart": 1}}, "restart"),
         ({"sensing": {"bogus": 1.0}}, "sensing"),
         ({"sensing": "on"}, "sensing"),
