@@ -4,7 +4,7 @@ the body's velocity leaves the unperturbed walk's envelope (issue 19, item 4; do
 The linear inverted pendulum's capture point lies ``v / omega`` ahead of the centre of mass, with
 ``omega = sqrt(g / com_height)``: a foot set down there stops the body. Inside the envelope nothing here acts
 (:meth:`PushRecovery.assess` returns None), so the controller's actions stay bit for bit. It acts once the lateral
-speed passes ``lateral_above`` (0.8 m/s; the unperturbed walk stays under 0.31 on the seeds measured) or, if
+speed passes ``lateral_above`` (0.8 m/s; the unperturbed walk stays under 0.35 on the seeds measured) or, if
 enabled, the forward speed passes the target by ``forward_above`` (off by default: it trades 20 N s forward pushes
 for 40 N s ones). Then, per control step, with ``e`` the speed beyond the walk's own range (``*_nominal``, m/s):
 
