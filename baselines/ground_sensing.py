@@ -38,6 +38,8 @@ from typing import Any
 
 import numpy as np
 
+from baselines._settings import settings_of
+
 #: Rows the law adds to BalancedGait's state per env: the mode (0 grip settings, 1 slip settings after a slip in
 #: the first step, 2 ice settings after one in mid-walk), the slip samples in a row, the seconds of grip so far in
 #: slip mode, how often it has switched to slip, and the seconds since it last did.
@@ -111,19 +113,7 @@ class GroundSensing:
 
         :raises ValueError: anything else, or an unknown setting, naming ``sensing``
         """
-        if value is None or value is False:
-            return None
-        if value is True:
-            return cls()
-        if isinstance(value, cls):
-            return value
-        if isinstance(value, Mapping):
-            known = {f.name for f in fields(cls)}
-            unknown = sorted(set(value) - known)
-            if unknown:
-                raise ValueError(f"sensing: unknown setting(s) {unknown}; allowed: {sorted(known)}")
-            return cls(**dict(value))
-        raise ValueError(f"sensing must be a GroundSensing, a mapping of its settings, True or False, got {value!r}")
+        return settings_of(value, cls, "sensing")
 
 
 @dataclass(frozen=True)

@@ -27,6 +27,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from typing import Any
 
+from baselines._settings import settings_of
+
 GRAVITY = 9.81
 
 
@@ -188,16 +190,4 @@ def recovery_of(value: PushRecovery | Mapping[str, Any] | bool | None) -> PushRe
     :param value: a PushRecovery, a mapping of its settings, True (its defaults), or None / False (off)
     :raises ValueError: anything else, or a mapping with an unknown setting, naming ``recovery``
     """
-    if value is None or value is False:
-        return None
-    if value is True:
-        return PushRecovery()
-    if isinstance(value, PushRecovery):
-        return value
-    if isinstance(value, Mapping):
-        unknown = sorted(set(value) - {f.name for f in fields(PushRecovery)})
-        if unknown:
-            allowed = ", ".join(f.name for f in fields(PushRecovery))
-            raise ValueError(f"recovery: unknown settings {unknown}; allowed: {allowed}")
-        return PushRecovery(**value)
-    raise ValueError(f"recovery must be a PushRecovery, a mapping of its settings, True or None, got {value!r}")
+    return settings_of(value, PushRecovery, "recovery")
