@@ -54,40 +54,39 @@ def largest_survived(pushes: Sequence[TrialResult], direction: str, every: bool)
 
 def goals(results: Sequence[TrialResult], protocol: Protocol) -> list[tuple[str, str, str]]:
     """The issue's goals for one agent: (goal, measured, "met"/"missed"/"not in this protocol")."""
-    out = []
     pushes = [r for r in by_test(results, "push") if r.trial.impulse == GOAL_IMPULSE]
-    name = f"{GOAL_IMPULSE:g} N s pushes, {len(protocol.directions)} directions x phases x seeds"
-    if pushes:
-        ok = sum(r.survived for r in pushes)
-        out.append((name, f"{ok}/{len(pushes)} survived", "met" if ok == len(pushes) else "missed"))
-    else:
-        out.append((name, "-", "not in this protocol"))
     ice = by_test(results, "ice")
-    name = "onto ice and off it again: no fall, still walking"
-    if ice:
-        walking = [r for r in ice if r.survived and r.final_speed >= STILL_WALKING_SPEED]
-        measured = f"{len(walking)}/{len(ice)} up and >= {STILL_WALKING_SPEED} m/s at the end"
-        out.append((name, measured, "met" if len(walking) == len(ice) else "missed"))
-    else:
-        out.append((name, "-", "not in this protocol"))
     slopes = [r for r in by_test(results, "slope") if r.trial.slope in GOAL_SLOPES]
-    name = f"+-5 degree slopes: >= {GOAL_SLOPE_DISTANCE:g} m, no fall"
-    if slopes:
-        ok = [r for r in slopes if r.survived and r.distance >= GOAL_SLOPE_DISTANCE]
-        measured = f"{len(ok)}/{len(slopes)} ({_span([r.distance for r in slopes])} m)"
-        out.append((name, measured, "met" if len(ok) == len(slopes) else "missed"))
-    else:
-        out.append((name, "-", "not in this protocol"))
     ground = [r for r in by_test(results, "friction") if r.trial.friction == GOAL_FRICTION]
-    name = f"friction {GOAL_FRICTION:g} from the start, not told: >= {GOAL_FRICTION_DISTANCE:g} m"
-    if ground:
-        ok = [r for r in ground if r.distance >= GOAL_FRICTION_DISTANCE]
-        falls = sum(r.fell for r in ground)
-        measured = f"{len(ok)}/{len(ground)} ({_span([r.distance for r in ground])} m, {falls} falls)"
-        out.append((name, measured, "met" if len(ok) == len(ground) else "missed"))
-    else:
-        out.append((name, "-", "not in this protocol"))
-    return out
+    return [
+        _goal(
+            f"{GOAL_IMPULSE:g} N s pushes, {len(protocol.directions)} directions x phases x seeds",
+            pushes, [r for r in pushes if r.survived], lambda ok: f"{len(ok)}/{len(pushes)} survived",
+        ),
+        _goal(
+            "onto ice and off it again: no fall, still walking",
+            ice, [r for r in ice if r.survived and r.final_speed >= STILL_WALKING_SPEED],
+            lambda ok: f"{len(ok)}/{len(ice)} up and >= {STILL_WALKING_SPEED} m/s at the end",
+        ),
+        _goal(
+            f"+-5 degree slopes: >= {GOAL_SLOPE_DISTANCE:g} m, no fall",
+            slopes, [r for r in slopes if r.survived and r.distance >= GOAL_SLOPE_DISTANCE],
+            lambda ok: f"{len(ok)}/{len(slopes)} ({_span([r.distance for r in slopes])} m)",
+        ),
+        _goal(
+            f"friction {GOAL_FRICTION:g} from the start, not told: >= {GOAL_FRICTION_DISTANCE:g} m",
+            ground, [r for r in ground if r.distance >= GOAL_FRICTION_DISTANCE],
+            lambda ok: f"{len(ok)}/{len(ground)} ({_span([r.distance for r in ground])} m, "
+            f"{sum(r.fell for r in ground)} falls)",
+        ),
+    ]  # fmt: skip
+
+
+def _goal(name: str, trials: list, passed: list, measured) -> tuple[str, str, str]:
+    """One goal's row: met when every trial of it passed; "not in this protocol" when it had none."""
+    if not trials:
+        return name, "-", "not in this protocol"
+    return name, measured(passed), "met" if len(passed) == len(trials) else "missed"
 
 
 def robustness_markdown(
