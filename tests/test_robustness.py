@@ -88,3 +88,38 @@ def test_compare_runs_the_protocol_after_training(tmp_path):
     rows = list(csv.DictReader((tmp_path / "cmp" / "robustness.csv").open()))
     assert sorted(r["test"] for r in rows) == ["friction", "ice", "nominal", "push", "slope"]
     assert "(no aid)" in (tmp_path / "cmp" / "robustness.md").read_text()
+
+
+def test_a_learner_acts_in_every_perturbed_episode_not_only_the_nominal_one():
+    """NNDelayedQ acts through its env's controller (its nets inside ControllerCommandActions): each fresh,
+    perturbed env must get the nets, so every trial equals the shipped walker built on that very env, and
+    differs from BalancedGait, its teacher, alone there."""
+    from humanoid_walk_cli.envs import make_env
+    from humanoid_walk_cli.ladder.command import agent_source
+    from humanoid_walk_cli.robustness.runner import AgentSpec, run_episode, seed_results
+
+    root = pathlib.Path(__file__).resolve().parents[1]
+    protocol = Protocol(
+        seeds=(3,), directions=("left",), impulses=(10.0,), phases=(0.0,), push_after_s=1.0, recovery_s=1.0,
+        frictions=(0.3,), slopes=(), ice_friction=None, episode_s=4.0,
+    )  # fmt: skip
+    spec = AgentSpec("nn-delayed-q", "HumanoidWalk-v1", str(root / "pretrained"), 1)
+    results = seed_results(spec, protocol, 3)
+    assert [r.trial.test for r in results] == ["nominal", "push", "friction"]
+
+    def alone(algo: str, folder: str, exp_id: int, trial) -> tuple[bool, float, float]:
+        source = agent_source(algo, "HumanoidWalk-v1", folder, exp_id, {"balance_assist": False}, 0, None, None)
+        kwargs = {**source.env_kwargs, **trial.env_kwargs}
+        env = source.play_env(make_env("HumanoidWalk-v1", kwargs, source.env_wrapper))
+        try:
+            agent = source.build(env)  # built on this env: its controller is the learner's
+            fell, t, d, _, _ = run_episode(agent, env, trial.seed, trial.seconds)
+        finally:
+            env.close()
+        return fell, round(t, 6), round(d, 6)
+
+    for r in results[1:]:
+        nets = alone("nn-delayed-q", str(root / "pretrained"), 1, r.trial)
+        assert (r.fell, round(r.seconds, 6), round(r.distance, 6)) == nets, r.trial.test
+        teacher = alone("balanced-gait", "logs", 0, r.trial)
+        assert abs(r.distance - teacher[2]) > 1e-3, f"{r.trial.test}: the teacher's episode, not the learner's"

@@ -1,5 +1,9 @@
 """Runs the protocol's episodes for one agent: the agent is built once per seed on the unperturbed env (so
-nothing it reads at construction tells it the perturbation), then acts in a fresh env per perturbed episode."""
+nothing it reads at construction tells it the perturbation), then acts in a fresh env per perturbed episode.
+
+A learner is handed each fresh env with ``set_env`` before it acts there, as ``train``'s evaluation, the ladder
+and ``compare`` do: a learner that acts through its env's controller (NNDelayedQ's nets inside
+``ControllerCommandActions``) would otherwise be measured with the env's own controller, its teacher."""
 
 from __future__ import annotations
 
@@ -138,11 +142,7 @@ def seed_results(spec: AgentSpec, protocol: Protocol, seed: int) -> list[TrialRe
     :param seed: the reset seed
     """
     from humanoid_walk_cli.envs import make_env
-
-    try:  # the ladder's command module, moving into the ladder/ package (issue 22): either place works
-        from humanoid_walk_cli.ladder.command import agent_source
-    except ImportError:
-        from humanoid_walk_cli.ladder_cmd import agent_source
+    from humanoid_walk_cli.ladder.command import agent_source
 
     overrides = {"balance_assist": False, **spec.overrides}  # the lab measures the agent alone, unless told
     source = agent_source(
@@ -160,6 +160,8 @@ def seed_results(spec: AgentSpec, protocol: Protocol, seed: int) -> list[TrialRe
     for trial in push_trials(protocol, seed, strikes) + ground_trials(protocol, seed, nominal_friction):
         env = source.play_env(make_env(spec.env_id, {**source.env_kwargs, **trial.env_kwargs}, source.env_wrapper))
         try:
+            if source.learner:
+                agent.set_env(env)
             fell, t, d, v, _ = run_episode(agent, env, seed, trial.seconds)
         finally:
             env.close()
