@@ -1,5 +1,6 @@
 """``forward_velocity.png``: forward velocity against simulated time, one curve per agent (the IQM over
-seeds, its 95% bootstrap band and every seed's curve drawn thin under it), one panel per ground: the
+seeds, its band, the seeds' range below 5 seeds and the 95% bootstrap interval from 5, and every seed's
+curve drawn thin under it), one panel per ground: the
 paper's Figures 3 and 4 side by side. The paper's plateaus are in its own "units/s", not m/s, so they
 are not drawn on this m/s axis (the results page compares them in words)."""
 
@@ -15,7 +16,7 @@ matplotlib.use("Agg")  # headless: compare runs on servers and in CI
 import matplotlib.pyplot as plt
 import numpy as np
 
-from humanoid_walk_cli.stats import bootstrap_ci
+from humanoid_walk_cli.stats import MIN_BOOTSTRAP_RUNS, seed_interval
 
 PAPER_FIGURE = {"HumanoidWalk-v0": "Figure 3, high friction", "HumanoidWalkSlippery-v0": "Figure 4, low friction"}
 
@@ -24,7 +25,7 @@ SeedCurves = Sequence[tuple[Sequence[float], Sequence[float]]]
 
 
 def seed_band(curves: SeedCurves) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Time, IQM, the 95% bootstrap band's lower and upper edge, and the seeds' curves (seeds x
+    """Time, IQM, the band's lower and upper edge (``stats.seed_interval``), and the seeds' curves (seeds x
     intervals), cut to the shortest seed's curve.
 
     All seeds of an agent share the interval length, so the k-th intervals line up; their times can
@@ -35,7 +36,7 @@ def seed_band(curves: SeedCurves) -> tuple[np.ndarray, np.ndarray, np.ndarray, n
     length = min(len(v) for _, v in curves)
     times = np.array([np.asarray(t[:length], dtype=np.float64) for t, _ in curves])
     velocities = np.array([np.asarray(v[:length], dtype=np.float64) for _, v in curves])
-    point, low, high = bootstrap_ci(velocities)
+    point, low, high = seed_interval(velocities)
     return times.mean(axis=0), point, low, high, velocities
 
 
@@ -74,8 +75,8 @@ def plot_forward_velocity(
     finite = [m for m in means if np.isfinite(m)]
     axes[0][0].set_ylim(min(finite) - 0.4, max(finite) + 0.4)
     fig.suptitle(
-        "Forward velocity while learning: IQM over seeds (thick), each seed (thin), 95% bootstrap band"
-        + (f"\n{subtitle}" if subtitle else ""),
+        "Forward velocity while learning: IQM over seeds (thick), each seed (thin), band: the seeds' range "
+        f"(below {MIN_BOOTSTRAP_RUNS} seeds), else the 95% bootstrap interval" + (f"\n{subtitle}" if subtitle else ""),
         fontsize=10,
     )
     # One legend under the panels (every panel has the same agents), so that no curve is hidden.

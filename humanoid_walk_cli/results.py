@@ -1,6 +1,7 @@
-"""``results.csv`` and ``results.md``: per ground and agent, the IQM over seeds and its 95% bootstrap interval of the
-final interval's velocity, the evaluation's velocity, distance, falls and cost of transport, and the
-budget and wall time of training; and each agent's gait (``gait_results``) beside typical adult walking."""
+"""``results.csv`` and ``results.md``: per ground and agent, the IQM over seeds and its interval (the seeds' range
+below 5 seeds, a 95% bootstrap interval from 5: ``stats.seed_interval``) of the final interval's velocity,
+the evaluation's velocity, distance, falls and cost of transport, and the budget and wall time of training;
+and each agent's gait (``gait_results``) beside typical adult walking."""
 
 from __future__ import annotations
 
@@ -8,11 +9,11 @@ import csv
 import math
 import pathlib
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from humanoid_walk_cli.gait_results import GAIT_COLUMNS, gait_heading, gait_word, legend, reference_row
 from humanoid_walk_cli.records import RunSummary, aid_words, run_aid_kp
-from humanoid_walk_cli.stats import INTERVAL_NOTE, bootstrap_ci
+from humanoid_walk_cli.stats import INTERVAL_NOTE, format_interval, interval_kind, runs_measured, seed_interval
 
 _NAN = math.nan
 
@@ -21,7 +22,7 @@ _NAN = math.nan
 class Column:
     """One measured quantity: one place for its CSV name, its markdown heading and how a run gives it.
 
-    :param key: the CSV column stem (``<key>_iqm``, ``<key>_ci_low``, ``<key>_ci_high``)
+    :param key: the CSV column stem (``<key>_iqm``, ``<key>_low``, ``<key>_high``, ``<key>_interval``)
     :param heading: the markdown heading
     :param digits: decimals in the markdown
     """
@@ -95,7 +96,8 @@ class Row:
     :param label: the agent's display name
     :param seeds: number of runs
     :param interrupted: runs stopped early
-    :param stats: per column key (``COLUMNS`` and ``GAIT_COLUMNS``), (IQM, 95% bootstrap low, high) over seeds
+    :param stats: per column key (``COLUMNS`` and ``GAIT_COLUMNS``), (IQM, low, high) over seeds
+    :param kinds: per column key, what (low, high) is: ``stats.RANGE`` (below 5 seeds) or ``stats.CI95``
     :param gait: the evaluation's biomechanical gait word over the seeds (``gait_results.gait_word``)
     :param aid: the aid level the runs were judged at, in words (``records.aid_words``: "no aid", "aid kp 1500")
     """
@@ -108,6 +110,7 @@ class Row:
     stats: dict[str, tuple[float, float, float]]
     gait: str = "n/a"
     aid: str = "aid n/a"
+    kinds: dict[str, str] = field(default_factory=dict)
 
 
 def rows(runs: Sequence[RunSummary], labels: dict[str, str]) -> list[Row]:
@@ -121,13 +124,16 @@ def rows(runs: Sequence[RunSummary], labels: dict[str, str]) -> list[Row]:
         groups.setdefault((run.env_id, run.algo), []).append(run)
     out = []
     for (env_id, algo), group in groups.items():
-        stats = {}
+        stats, kinds = {}, {}
         for column in (*COLUMNS, *GAIT_COLUMNS):
-            point, low, high = bootstrap_ci([column.value(r) for r in group])
+            values = [column.value(r) for r in group]
+            point, low, high = seed_interval(values)
             stats[column.key] = (float(point), float(low), float(high))
+            kinds[column.key] = interval_kind(runs_measured(values))
         interrupted = sum(r.interrupted for r in group)
         aid = aid_words([run_aid_kp(r) for r in group])
-        out.append(Row(env_id, algo, labels.get(algo, algo), len(group), interrupted, stats, gait_word(group), aid))
+        label = labels.get(algo, algo)
+        out.append(Row(env_id, algo, label, len(group), interrupted, stats, gait_word(group), aid, kinds))
     return out
 
 
@@ -137,21 +143,19 @@ def write_csv(table: Sequence[Row], path: pathlib.Path) -> pathlib.Path:
     with path.open("w", newline="") as stream:
         writer = csv.writer(stream)
         columns = (*COLUMNS, *GAIT_COLUMNS)
-        stems = [f"{c.key}_{s}" for c in columns for s in ("iqm", "ci_low", "ci_high")]
+        stems = [f"{c.key}_{s}" for c in columns for s in ("iqm", "low", "high", "interval")]
         writer.writerow(["env_id", "algo", "aid", "seeds", "interrupted", "eval_gait", *stems])
         for row in table:
-            values = [v for c in columns for v in row.stats[c.key]]
-            cells = ["n/a" if math.isnan(v) else f"{v:.6g}" for v in values]
+            cells = []
+            for c in columns:
+                cells += ["n/a" if math.isnan(v) else f"{v:.6g}" for v in row.stats[c.key]]
+                cells.append(row.kinds.get(c.key, ""))
             writer.writerow([row.env_id, row.algo, row.aid, row.seeds, row.interrupted, row.gait, *cells])
     return path
 
 
-def _cell(point: float, low: float, high: float, digits: int) -> str:
-    if math.isnan(point):
-        return "n/a"
-    if math.isnan(low):
-        return f"{point:.{digits}f}"
-    return f"{point:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+def _cell(row: Row, key: str, digits: int) -> str:
+    return format_interval(*row.stats[key], row.kinds.get(key, interval_kind(row.seeds)), digits)
 
 
 def markdown(table: Sequence[Row], header: str = "") -> str:
@@ -167,12 +171,12 @@ def markdown(table: Sequence[Row], header: str = "") -> str:
         lines.append("|---|---|---|---|" + "---|" * len(COLUMNS))
         for row in (r for r in table if r.env_id == env_id):
             seeds = f"{row.seeds}" + (f" ({row.interrupted} interrupted)" if row.interrupted else "")
-            cells = [_cell(*row.stats[c.key], c.digits) for c in COLUMNS]
+            cells = [_cell(row, c.key, c.digits) for c in COLUMNS]
             lines.append(f"| {row.label} | {row.aid} | {seeds} | {row.gait} | " + " | ".join(cells) + " |")
         lines += ["", f"Gait in evaluation, {env_id}:", "", gait_heading(), "|---|---|" + "---|" * len(GAIT_COLUMNS)]
         lines.append(reference_row())
         for row in (r for r in table if r.env_id == env_id):
-            cells = [_cell(*row.stats[c.key], c.digits) for c in GAIT_COLUMNS]
+            cells = [_cell(row, c.key, c.digits) for c in GAIT_COLUMNS]
             lines.append(f"| {row.label} ({row.aid}) | {row.gait} | " + " | ".join(cells) + " |")
         lines += ["", legend(), ""]
     lines.append(f"Each cell: {INTERVAL_NOTE}.")

@@ -1,5 +1,6 @@
-"""The intervals over seeds: IQM with a percentile bootstrap, stratified by task (stats.py), checked
-against exact enumeration of every resample, and the tables and plots that use them."""
+"""The intervals over seeds: below 5 seeds the seeds' range, called a range; from 5 seeds the IQM's
+percentile bootstrap, stratified by task (stats.py), checked against exact enumeration of every resample;
+and the tables that say which one they show."""
 
 import itertools
 import math
@@ -7,7 +8,17 @@ import math
 import numpy as np
 import pytest
 
-from humanoid_walk_cli.stats import INTERVAL_NOTE, bootstrap_ci, iqm, stratified_bootstrap_ci
+from humanoid_walk_cli.stats import (
+    CI95,
+    INTERVAL_NOTE,
+    RANGE,
+    bootstrap_ci,
+    format_interval,
+    interval_kind,
+    iqm,
+    seed_interval,
+    stratified_bootstrap_ci,
+)
 
 
 def test_iqm_is_the_mean_of_the_middle_half():
@@ -25,6 +36,7 @@ def exact_quantiles(values, q):
 
 @pytest.mark.parametrize("values", [[0.1, 0.9], [0.2, 1.1, 1.4], [0.0, 0.5, 0.6, 2.0]])
 def test_bootstrap_matches_the_exact_resample_distribution(values):
+    # The bootstrap itself (what tables show from 5 seeds), checked where every resample can be enumerated.
     point, low, high = bootstrap_ci(values, n_resamples=40_000, seed=1)
     exact_low, exact_high = exact_quantiles(values, [0.025, 0.975])
     assert point == pytest.approx(iqm(values))
@@ -33,17 +45,47 @@ def test_bootstrap_matches_the_exact_resample_distribution(values):
     assert min(values) <= low <= point <= high <= max(values)  # never wider than the seeds themselves
 
 
-def test_two_seeds_span_the_seeds_not_a_t_interval():
-    _, low, high = bootstrap_ci([0.4, 1.2])
-    assert (low, high) == (pytest.approx(0.4), pytest.approx(1.2))  # a t-interval: 0.8 +- 5.1
+def test_below_five_seeds_the_interval_is_the_range_and_is_called_one():
+    # Two seeds: a percentile bootstrap gives [min, max] too, which covers the IQM about half the time, not 95%.
+    for values in ([0.4, 1.2], [0.2, 1.1, 1.4], [0.0, 0.5, 0.6, 2.0]):
+        point, low, high = seed_interval(values)
+        assert point == pytest.approx(iqm(values)) and (low, high) == (min(values), max(values))
+        assert interval_kind(len(values)) == RANGE
+    assert format_interval(0.8, 0.4, 1.2, RANGE, 2) == "0.80 (range 0.40 to 1.20)"
+    assert "95%" not in format_interval(0.8, 0.4, 1.2, interval_kind(2), 2)
+
+
+def test_from_five_seeds_the_interval_is_the_stratified_bootstrap():
+    values = [0.1, 0.5, 0.55, 0.6, 2.0, 0.7]
+    assert interval_kind(5) == interval_kind(len(values)) == CI95
+    point, low, high = seed_interval(values)
+    assert (point, low, high) == tuple(bootstrap_ci(values))  # the same resamples: exactly the bootstrap
+    assert min(values) < low < point < high < max(values)  # a 95% interval of the IQM, inside the range
+    assert format_interval(0.8, 0.5, 1.1, CI95, 2) == "0.80 [0.50, 1.10]"
+
+
+def test_the_95_percent_interval_covers_about_95_percent_from_five_seeds():
+    # Coverage of the true IQM (the normal's mean, 0) over repeated draws: the range of 2 seeds covers it
+    # about half the time, the bootstrap of 8 seeds most of the time (a percentile bootstrap undercovers a
+    # little at small n); an interval named 95% must not be the former.
+    rng = np.random.default_rng(0)
+    two = [min(d) <= 0.0 <= max(d) for d in rng.standard_normal((400, 2))]
+    assert 0.4 < np.mean(two) < 0.6
+    eight = []
+    for d in rng.standard_normal((200, 8)):
+        _, low, high = seed_interval(d, n_resamples=500)
+        eight.append(low <= 0.0 <= high)
+    assert np.mean(eight) > 0.85
 
 
 def test_one_seed_has_no_interval_and_nans_are_dropped():
-    point, low, high = bootstrap_ci([0.7])
-    assert point == 0.7 and math.isnan(low) and math.isnan(high)
-    point, low, _ = bootstrap_ci([math.nan, 0.5, 0.5])
-    assert point == 0.5 and low == 0.5
-    assert all(math.isnan(v) for v in bootstrap_ci([math.nan, math.nan]))
+    for interval in (bootstrap_ci, seed_interval):
+        point, low, high = interval([0.7])
+        assert point == 0.7 and math.isnan(low) and math.isnan(high)
+        point, low, _ = interval([math.nan, 0.5, 0.5])
+        assert point == 0.5 and low == 0.5
+        assert all(math.isnan(v) for v in interval([math.nan, math.nan]))
+    assert format_interval(0.7, math.nan, math.nan, RANGE, 2) == "0.70"
 
 
 def test_curves_use_the_same_resampled_seeds_at_every_point():
@@ -82,7 +124,11 @@ def test_the_results_table_says_which_interval(tmp_path):
     ]
     table = rows(runs, {"tree-q": "tree Q"})
     text = markdown(table)
-    assert "0.80 [0.40, 1.20]" in text and INTERVAL_NOTE in text
+    # Two seeds: their range, called a range, not "[0.40, 1.20]" under a 95% label.
+    assert "0.80 (range 0.40 to 1.20)" in text and "[0.40, 1.20]" not in text and INTERVAL_NOTE in text
+    assert "range" in INTERVAL_NOTE and "95%" in INTERVAL_NOTE
     write_csv(table, tmp_path / "r.csv")
-    header = (tmp_path / "r.csv").read_text().splitlines()[0]
-    assert "final_velocity_iqm" in header and "final_velocity_ci_low" in header and "ci95" not in header
+    lines = (tmp_path / "r.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    assert "final_velocity_iqm" in header and "final_velocity_low" in header and "ci_low" not in lines[0]
+    assert lines[1].split(",")[header.index("final_velocity_interval")] == RANGE

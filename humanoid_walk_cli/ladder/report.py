@@ -1,5 +1,5 @@
 """The aid ladder's outputs: ``ladder.md``/``ladder.csv`` (per agent and level: distance, episode
-length, falls/min, velocity, reliance, with 95% intervals over seeds; the lowest walking level in N*m and
+length, falls/min, velocity, reliance, with intervals over seeds (a range below 5); the lowest walking level in N*m and
 in m*g*h) and ``ladder.png`` (distance against aid level, one line per agent)."""
 
 from __future__ import annotations
@@ -10,6 +10,7 @@ import pathlib
 from collections.abc import Sequence
 
 from humanoid_walk_cli.ladder.run import WALKING_STEPS, WALKING_VELOCITY, Ladder, describe_level
+from humanoid_walk_cli.stats import format_interval
 
 _COLUMNS = ("distance", "episode_length", "velocity", "reliance")
 
@@ -20,7 +21,8 @@ def write_ladder_csv(ladders: Sequence[Ladder], path: pathlib.Path) -> pathlib.P
     with path.open("w", newline="") as stream:
         writer = csv.writer(stream)
         header = ["env_id", "algo", "level", "level_mgh", "episodes"]
-        header += [f"{c}_{s}" for c in _COLUMNS for s in ("iqm", "ci_low", "ci_high")] + ["falls_per_min", "walks"]
+        header += [f"{c}_{s}" for c in _COLUMNS for s in ("iqm", "low", "high", "interval")]
+        header += ["falls_per_min", "walks"]
         writer.writerow(header)
         for ladder in ladders:
             for row in ladder.rows():
@@ -29,10 +31,8 @@ def write_ladder_csv(ladders: Sequence[Ladder], path: pathlib.Path) -> pathlib.P
 
 
 def _cell(row: dict, key: str, digits: int) -> str:
-    point, low, high = row[f"{key}_iqm"], row[f"{key}_ci_low"], row[f"{key}_ci_high"]
-    if math.isnan(point):
-        return "n/a"
-    return f"{point:.{digits}f}" if math.isnan(low) else f"{point:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+    point, low, high = row[f"{key}_iqm"], row[f"{key}_low"], row[f"{key}_high"]
+    return format_interval(point, low, high, row[f"{key}_interval"], digits)
 
 
 def ladder_markdown(ladders: Sequence[Ladder], labels: dict[str, str] | None = None) -> str:
@@ -80,8 +80,9 @@ def ladder_markdown(ladders: Sequence[Ladder], labels: dict[str, str] | None = N
             lines.append("| " + " | ".join(cells) + " |")
         lines.append("")
     lines.append(
-        "Each cell: IQM over the level's episodes (one per seed) [95% percentile bootstrap interval]; one"
-        " episode: no interval."
+        "Each cell: IQM over the level's episodes (one per seed); beside it [its 95% percentile bootstrap "
+        "interval] from 5 episodes on, (range min to max) of the episodes below 5, which is no confidence "
+        "interval; one episode: no interval."
     )
     return "\n".join(lines) + "\n"
 
@@ -89,7 +90,8 @@ def ladder_markdown(ladders: Sequence[Ladder], labels: dict[str, str] | None = N
 def plot_ladders(
     ladders: Sequence[Ladder], path: pathlib.Path, labels: dict[str, str] | None = None, subtitle: str = ""
 ) -> pathlib.Path:
-    """Distance per episode against the aid level, one line per agent (95% band), one panel per env.
+    """Distance per episode against the aid level, one line per agent (band: the episodes' range
+    below 5 episodes, the 95% bootstrap interval from 5), one panel per env.
 
     :param ladders: the agents' ladders
     :param path: the PNG to write
@@ -112,8 +114,8 @@ def plot_ladders(
             rows = ladder.rows()
             x = np.array([r["level"] for r in rows])
             point = np.array([r["distance_iqm"] for r in rows])
-            low = np.array([r["distance_ci_low"] for r in rows])
-            high = np.array([r["distance_ci_high"] for r in rows])
+            low = np.array([r["distance_low"] for r in rows])
+            high = np.array([r["distance_high"] for r in rows])
             line = ax.plot(x, point, marker="o", label=labels.get(ladder.algo, ladder.algo))[0]
             ax.fill_between(x, np.where(np.isnan(low), point, low), np.where(np.isnan(high), point, high),
                             color=line.get_color(), alpha=0.15)  # fmt: skip

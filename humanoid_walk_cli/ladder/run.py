@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from humanoid_walk_cli.parsing import UsageError
-from humanoid_walk_cli.stats import bootstrap_ci
+from humanoid_walk_cli.stats import interval_kind, runs_measured, seed_interval
 
 if TYPE_CHECKING:
     from stable_baselines3.common.vec_env import VecEnv
@@ -117,7 +117,8 @@ class Ladder:
         return lowest
 
     def rows(self) -> list[dict[str, Any]]:
-        """One dict per level: IQM and 95% bootstrap interval over the episodes (``stats.bootstrap_ci``)."""
+        """One dict per level: IQM over the episodes and its interval (``stats.seed_interval``: the episodes' range
+        below 5, a 95% bootstrap interval from 5; ``<key>_interval`` says which)."""
         out = []
         for rung in self.rungs:
             row: dict[str, Any] = {
@@ -133,8 +134,9 @@ class Ladder:
                 ("velocity", rung.velocities),
                 ("reliance", rung.reliance),
             ):
-                point, low, high = bootstrap_ci([float(v) for v in values])
-                row[f"{key}_iqm"], row[f"{key}_ci_low"], row[f"{key}_ci_high"] = float(point), float(low), float(high)
+                point, low, high = seed_interval([float(v) for v in values])
+                row[f"{key}_iqm"], row[f"{key}_low"], row[f"{key}_high"] = float(point), float(low), float(high)
+                row[f"{key}_interval"] = interval_kind(runs_measured([float(v) for v in values]))
             row["falls_per_min"] = rung.falls_per_min(self.dt)
             row["walks"] = rung.walks
             out.append(row)
