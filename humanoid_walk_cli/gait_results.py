@@ -52,12 +52,21 @@ GAIT_COLUMNS = (
 
 def legend() -> str:
     """What the gait words mean, below a gait table."""
-    from humanoid_walk_env.metrics.gait_parameters import FLIGHT_TOLERANCE, WALK_ALTERNATION, WALK_DUTY_FACTOR
+    from humanoid_walk_env.metrics.gait_parameters import (
+        FLIGHT_TOLERANCE,
+        LIMP_DUTY_DIFFERENCE,
+        LIMP_SYMMETRY_INDEX,
+        WALK_ALTERNATION,
+        WALK_DUTY_FACTOR,
+    )
 
     return (
         f"*walk*: no flight phase (both feet off the ground at most {FLIGHT_TOLERANCE:.0%} of the time, stance "
         f"debounced over gaps under 50 ms), duty factor >= {WALK_DUTY_FACTOR} and at least {WALK_ALTERNATION:.0%} "
-        "of successive heel strikes by the other foot; *shuffle*: no flight, but the strikes do not alternate; "
+        f"of successive heel strikes by the other foot, step length and step time symmetry indices within "
+        f"+-{LIMP_SYMMETRY_INDEX:g}% and duty factors within {LIMP_DUTY_DIFFERENCE:g} of each other; *limp*: "
+        "such a walk beyond one of those symmetry bounds (an asymmetric walk); *shuffle*: no flight, but the "
+        "strikes do not alternate; "
         "*run*: alternating feet with flight; *hop*: both feet land together, or one foot again and again; "
         "*skip*: each foot lands twice in a row. Flight is the debounced figure. Double support: both feet down "
         "after one landed while the other stood. SI: symmetry index, 100 (L - R) / mean. Contacts counted at the "

@@ -25,18 +25,28 @@ DT = 0.01  # seconds per physics step of the synthetic sequences
 MIN_SWING = 5
 
 
-def _walk_events(n: int, left_step: int = 50, right_step: int = 50, stance: int = 60) -> list[FootEvent]:
-    """Alternating heel strikes (left first at step 100), each stance ``stance`` steps; a left step
-    (the left foot landing) lasts ``left_step`` physics steps and is 0.8 m, a right step 0.6 m."""
+def _walk_events(
+    n: int,
+    left_step: int = 50,
+    right_step: int = 50,
+    stance: int = 60,
+    left_length: float = 0.8,
+    right_length: float = 0.6,
+    right_stance: int | None = None,
+) -> list[FootEvent]:
+    """Alternating heel strikes (left first at step 100), each stance ``stance`` steps (the right foot's
+    ``right_stance`` if given); a left step (the left foot landing) lasts ``left_step`` physics steps and is
+    ``left_length`` m, a right step ``right_step`` and ``right_length``."""
     strikes, t, x = [], 100, 0.0
     for k in range(n):
         foot = k % 2
         if k:
             t += left_step if foot == 0 else right_step
-            x += 0.8 if foot == 0 else 0.6
+            x += left_length if foot == 0 else right_length
         strikes.append((t, foot, x, 0.1 if foot == 0 else -0.1))
+    stances = (stance, stance if right_stance is None else right_stance)
     raw = [(t, foot, HEEL_STRIKE, x, y) for t, foot, x, y in strikes]
-    raw += [(t + stance - 1, foot, TOE_OFF, 0.0, 0.0) for t, foot, _, _ in strikes]
+    raw += [(t + stances[foot] - 1, foot, TOE_OFF, 0.0, 0.0) for t, foot, _, _ in strikes]
     raw.sort(key=lambda e: (e[0], e[2] == HEEL_STRIKE))
     return [FootEvent(i, *e) for i, e in enumerate(raw)]
 
@@ -51,7 +61,9 @@ def test_synthetic_walk_gives_its_known_figures():
     events = _walk_events(8)  # strikes at 100, 150, ..., 450; the last toe-off at 509
     tally = window_tally(events, 99, 509, MIN_SWING, DT)
     p = gait_parameters(tally)
-    assert p.gait == "walk" and p.walks and p.reason.startswith("under 0.1 m")  # no torso data given
+    # Steps of 0.8 and 0.6 m: a step-length symmetry index of +29%, beyond the limp bound of 20%.
+    assert p.gait == "limp" and p.walks
+    assert p.reason.startswith("limp: step length symmetry index +29% (beyond +-20%); under 0.1 m")  # no torso data
     assert p.duration == pytest.approx(4.10)
     assert p.heel_strikes == 8 and p.strides == 6
     assert p.cadence == pytest.approx(8 / 4.10 * 60)
@@ -70,9 +82,31 @@ def test_synthetic_walk_gives_its_known_figures():
 
 def test_synthetic_limp_shows_in_the_step_time_symmetry():
     # Left steps of 0.4 s, right steps of 0.6 s: SI = 100 * (0.4 - 0.6) / 0.5 = -40%.
-    p = gait_parameters(window_tally(_walk_events(9, left_step=40, right_step=60), 0, 600, MIN_SWING, DT))
-    assert p.step_time_si == pytest.approx(-40.0)
+    events = _walk_events(9, left_step=40, right_step=60, stance=70, left_length=0.7, right_length=0.7)
+    p = gait_parameters(window_tally(events, 99, 569, MIN_SWING, DT))
+    assert p.step_time_si == pytest.approx(-40.0) and p.step_length_si == pytest.approx(0.0)
+    assert p.gait == "limp" and p.reason.startswith("limp: step time symmetry index -40% (beyond +-20%)")
     assert symmetry_index(1.0, 1.0) == 0.0 and symmetry_index(None, 1.0) is None
+
+
+def test_a_symmetric_walk_is_a_walk_and_a_step_length_beyond_the_bound_a_limp():
+    # Equal steps: a walk. Steps of 0.765 and 0.635 m: SI 19%, within the bound: a walk; 0.78 and 0.62: 23%, a limp.
+    for left, right, word in ((0.7, 0.7, "walk"), (0.765, 0.635, "walk"), (0.78, 0.62, "limp")):
+        events = _walk_events(8, left_length=left, right_length=right)
+        p = gait_parameters(window_tally(events, 99, 509, MIN_SWING, DT))
+        assert p.gait == word, (left, right, p.step_length_si)
+
+
+def test_duty_factors_apart_by_more_than_a_tenth_are_a_limp():
+    # Left stance 72 physics steps, right 55, a strike every 50: duty factors 0.71 and 0.54 over the window
+    # (apart by 0.17); steps symmetric in time and length, no flight.
+    events = _walk_events(8, stance=72, left_length=0.7, right_length=0.7, right_stance=55)
+    p = gait_parameters(window_tally(events, 99, 504, MIN_SWING, DT))
+    assert p.duty_factor_left - p.duty_factor_right > 0.1 and p.flight == 0.0
+    assert p.gait == "limp" and p.reason.startswith("limp: duty factors 0.71 / 0.54 (differ by more than 0.1)")
+    # Right stance 66: 0.69 and 0.63, apart by 0.06: a walk.
+    events = _walk_events(8, stance=72, left_length=0.7, right_length=0.7, right_stance=66)
+    assert gait_parameters(window_tally(events, 99, 515, MIN_SWING, DT)).gait == "walk"
 
 
 def test_synthetic_run_has_flight_and_is_not_a_walk():

@@ -20,10 +20,17 @@ FLIGHT_TOLERANCE = 0.01
 #: Duty factor at or above which a gait can be a walk (Alexander 1989: walking > 0.5, running < 0.5).
 WALK_DUTY_FACTOR = 0.5
 #: Share of successive heel strikes that must be by the other foot for a gait to be a walk: a no-flight
-#: gait whose one foot steps again and again while the other stays down is a limp or a shuffle, not a walk.
+#: gait whose one foot steps again and again while the other stays down is a shuffle, not a walk.
 #: (BalancedGait: 0.94 over an episode; a stray repeat or a two-footed landing is forgiven.)
 WALK_ALTERNATION = 0.75
-GAIT_WORDS = ("walk", "run", "hop", "skip", "shuffle", "n/a")
+#: A walk is called a limp (an asymmetric walk) when the step-length or step-time symmetry index is beyond
+#: this many percent either way. Healthy adults stay within about 10%: Patterson et al. (2008) set the
+#: normative range of the left/right ratio at 0.9-1.1 (the 95% interval of 24 healthy adults walking
+#: overground), i.e. a symmetry index within about 9.5%; 20% is twice that, so only a clear limp is named.
+LIMP_SYMMETRY_INDEX = 20.0
+#: ... or when the two feet's duty factors differ by more than this (healthy stance: about 0.6 each side).
+LIMP_DUTY_DIFFERENCE = 0.1
+GAIT_WORDS = ("walk", "limp", "run", "hop", "skip", "shuffle", "n/a")
 #: Strides of each foot a window (an episode, or its part in an interval) needs to show a steady gait: a
 #: body that falls within a second kicks its feet a few times on the way down, which is no gait.
 MIN_STRIDES = 2
@@ -42,7 +49,9 @@ class Reference:
     locomotion of vertebrates, *Physiol. Rev.* 69, 1989 (walking: duty factor > 0.5, no flight; running:
     < 0.5); R. O. Robinson, W. Herzog and B. M. Nigg, Use of force platform variables to quantify the
     effects of chiropractic manipulation on gait symmetry, *J. Manipulative Physiol. Ther.* 10, 1987 (the
-    symmetry index; healthy gait within a few percent).
+    symmetry index; healthy gait within a few percent); K. K. Patterson et al., Gait asymmetry in
+    community-ambulating stroke survivors, *Arch. Phys. Med. Rehabil.* 89, 2008 (normative left/right
+    ratio 0.9-1.1; the limp bound :data:`LIMP_SYMMETRY_INDEX`).
     """
 
     speed: str = "about 1.3 m/s"
@@ -157,8 +166,10 @@ class GaitTally:
 class GaitParameters:
     """The gait of one window. ``None`` where undefined; ``reason`` says why (empty when all is measured).
 
-    :param gait: "walk" (no flight phase, duty factor >= 0.5 and alternating heel strikes), "shuffle"
-        (no flight phase, but the heel strikes do not alternate: one foot steps again and again, a limp),
+    :param gait: "walk" (no flight phase, duty factor >= 0.5 and alternating heel strikes), "limp" (a walk
+        whose step-length or step-time symmetry index is beyond ``LIMP_SYMMETRY_INDEX`` percent, or whose
+        feet's duty factors differ by more than ``LIMP_DUTY_DIFFERENCE``: an asymmetric walk), "shuffle"
+        (no flight phase, but the heel strikes do not alternate: one foot steps again and again),
         "run" (alternating feet with flight), "hop" (both feet land together, or one foot lands again and
         again), "skip" (each foot lands twice in a row, with flight), or "n/a"
     :param reason: why figures are missing, or ""
@@ -216,8 +227,8 @@ class GaitParameters:
     @property
     def walks(self) -> bool:
         """True if the gait is a walk in the biomechanical sense (no flight phase, duty factor >= 0.5,
-        alternating heel strikes)."""
-        return self.gait == "walk"
+        alternating heel strikes), symmetric or not: "walk" or "limp"."""
+        return self.gait in ("walk", "limp")
 
     def scalars(self) -> dict[str, float]:
         """The defined numeric figures under their ``gait/*`` tensorboard keys."""
@@ -291,6 +302,26 @@ def classify(tally: GaitTally, duty_factor: float, flight: float) -> str:
     return "run"
 
 
+def limp_reasons(
+    step_length_si: float | None, step_time_si: float | None, duty_left: float | None, duty_right: float | None
+) -> list[str]:
+    """What makes a walk a limp: each bound it is beyond (empty: a symmetric walk). Undefined figures count
+    as symmetric.
+
+    :param step_length_si: the step length's symmetry index, percent
+    :param step_time_si: the step time's, percent
+    :param duty_left: the left foot's duty factor
+    :param duty_right: the right foot's
+    """
+    out = []
+    for name, si in (("step length", step_length_si), ("step time", step_time_si)):
+        if si is not None and abs(si) > LIMP_SYMMETRY_INDEX:
+            out.append(f"{name} symmetry index {si:+.0f}% (beyond +-{LIMP_SYMMETRY_INDEX:g}%)")
+    if duty_left is not None and duty_right is not None and abs(duty_left - duty_right) > LIMP_DUTY_DIFFERENCE:
+        out.append(f"duty factors {duty_left:.2f} / {duty_right:.2f} (differ by more than {LIMP_DUTY_DIFFERENCE:g})")
+    return out
+
+
 def gait_parameters(tally: GaitTally) -> GaitParameters:
     """The gait of a tally. Never raises and never returns NaN: what is undefined is None, with a reason.
 
@@ -341,8 +372,16 @@ def gait_parameters(tally: GaitTally) -> GaitParameters:
         reasons.append("under 0.1 m forward: heading drift n/a")
     if tally.missed_events:
         reasons.append(f"{tally.missed_events} events hidden by the decision interval")
+    word = classify(tally, duty, flight) if share >= 0.5 else "n/a"
+    step_time_si = symmetry_index(left_time, right_time)
+    step_length_si = symmetry_index(left_length, right_length)
+    if word == "walk":
+        limp = limp_reasons(step_length_si, step_time_si, duty_left, duty_right)
+        if limp:
+            word = "limp"
+            reasons.insert(0, "limp: " + ", ".join(limp))
     return GaitParameters(
-        gait=classify(tally, duty, flight) if share >= 0.5 else "n/a",
+        gait=word,
         reason="; ".join(reasons),
         cadence=60.0 * strikes / duration,
         step_length=_mean(tally.step_lengths[0] + tally.step_lengths[1]),
@@ -355,8 +394,8 @@ def gait_parameters(tally: GaitTally) -> GaitParameters:
         joint_stance=tally.joint_stance_steps / steps,
         flight=flight,
         contact_flight=tally.contact_flight_steps / steps,
-        step_time_si=symmetry_index(left_time, right_time),
-        step_length_si=symmetry_index(left_length, right_length),
+        step_time_si=step_time_si,
+        step_length_si=step_length_si,
         step_width=_mean(tally.step_widths),
         heading_drift=heading,
         **base,
