@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import functools
 import importlib
-import inspect
 import os
 from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
@@ -14,6 +13,7 @@ import gymnasium as gym
 
 import humanoid_walk_env
 from humanoid_walk_cli.parsing import UsageError
+from humanoid_walk_env.arguments import ARGUMENT_NAMES
 
 if TYPE_CHECKING:
     from stable_baselines3.common.vec_env import VecEnv
@@ -42,7 +42,7 @@ def normalise_env_kwargs(env_kwargs: Mapping[str, Any]) -> dict[str, Any]:
     :param env_kwargs: keyword arguments for ``HumanoidWalkEnv``
     :raises UsageError: an unknown keyword
     """
-    allowed = [p for p in inspect.signature(humanoid_walk_env.HumanoidWalkEnv.__init__).parameters if p != "self"]
+    allowed = ARGUMENT_NAMES
     out: dict[str, Any] = {}
     for key, value in env_kwargs.items():
         name = ENV_KWARG_ALIASES.get(key, key)

@@ -11,16 +11,27 @@ import numpy as np
 from gymnasium import spaces
 
 from humanoid_walk_env.actuators import ACTUATORS, CONTROL_MODES, make_actuator  # noqa: F401  (CONTROL_MODES: here too)
-from humanoid_walk_env.arguments import RENDER_MODES, check_arguments, check_hooks
+from humanoid_walk_env.arenas import Arena
+from humanoid_walk_env.arguments import (
+    PHYSICS_DEFAULTS,
+    RENDER_MODES,
+    SERVO_DEFAULTS,
+    assist_settings,
+    check_arguments,
+    check_hooks,
+    merged,
+    split_flat,
+)
+from humanoid_walk_env.arguments import render_size as render_size_of
 from humanoid_walk_env.balance_assist import BalanceAssist
 from humanoid_walk_env.body import BodyState, Humanoid, euler_from_quaternion
-from humanoid_walk_env.checks import check_number, is_number
+from humanoid_walk_env.checks import is_number
 from humanoid_walk_env.foot_contacts import FootContactCounter
 from humanoid_walk_env.pd_servos import DEFAULT_KP, joint_gains
-from humanoid_walk_env.perturbations import PerturbationOptions, WorldPerturbations
 from humanoid_walk_env.replay import MAX_REPLAY_STEPS, EpisodeRecord, pickled_state
 from humanoid_walk_env.sim import Simulation
 from humanoid_walk_env.substeps import AssistHook, ContactHook, PowerHook, SubstepLoop
+from humanoid_walk_env.tasks import Task, make_task
 
 GRAVITY = 9.81  # m/s^2, as Simulation sets it
 
@@ -150,42 +161,39 @@ class HumanoidWalkEnv(gym.Env):
     - Truncation: ``max_episode_steps`` of the registration (1000 control steps, 16.7 s).
 
     ## Arguments
-    ``gymnasium.make("HumanoidWalk-v0", **kwargs)`` with
+    ``gymnasium.make("HumanoidWalk-v1", **kwargs)``. The env composes a body (``model``), an actuator
+    (``control``, ``servos``), an arena (``arena``: the ground and what the world does to the body) and a task
+    (``task``: reward and termination); the constructor takes them as a few groups, and every flat keyword of
+    v0/v1 still works and lands in its group (a flat keyword and its group's mapping may not both set a value):
 
-    | argument | default | meaning |
+    | argument | default | meaning (flat keywords) |
     |---|---|---|
     | model | "humanoid17" (v1: "humanoid17_v1") | "humanoid17", "humanoid17_v1", "humanoid21" or "humanoid17_noankle" |
     | control | "position" | "position" (joint targets), "torque" or "pd" (servos + torque offsets) |
-    | ground_friction | 1.0 (0.1 for Slippery) | lateral friction of the plane, >= 0 |
-    | foot_friction | 1.0 | lateral friction of the feet, >= 0 |
-    | frame_skip | 4 | physics steps per control step, >= 1 |
-    | physics_hz | 240 | physics steps per second |
-    | balance_assist | False | apply the torso's balance aid (``balance_assist.py``) |
-    | physics_rate_contacts | True | count foot contacts after every physics step (False: once per control step) |
-    | physics_rate_power | False | ``mechanical_power`` averaged over the physics steps (False: sampled at the end) |
-    | assist_kp, assist_kd | 1500, 150 | the aid's roll/pitch stiffness and damping |
-    | assist_kp_yaw, assist_kd_yaw | 300, 30 | the aid's yaw stiffness and damping (``set_assist`` scales them) |
-    | pd_kp | None | pd servo stiffness, N m/rad: a number, one per joint or ``{name part: gain}`` (None: DEFAULT_KP) |
-    | pd_kd | None | servo damping, N m s/rad, in the same forms; None: ``pd_kp / 10`` |
-    | forward_reward_weight | 1.0 | weight of the forward velocity |
-    | ctrl_cost_weight | 0.0 | weight of ``sum(action ** 2)`` |
-    | healthy_reward | 0.0 | reward per step while healthy |
-    | healthy_z_range | (0.8, 2.0) | torso heights that count as standing (m) |
-    | terminate_when_unhealthy | True | end the episode when the humanoid falls |
-    | fall_penalty | 0.0 | subtracted from the reward on the step the torso leaves healthy_z_range, >= 0 |
+    | task | None: "forward" | a ``tasks.Task``, "forward" (dx/dt), "walking" or ``{"kind": name, **arguments}`` |
+    | arena | None: level, 1.0 | an ``arenas.Arena`` or a mapping of its arguments (below) |
+    | physics | below | ``{"frame_skip": 4, "physics_hz": 240, ...}`` (the flat keywords below) |
+    | servos | DEFAULT_KP, kp / 10 | pd gains ``{"kp": ..., "kd": ...}`` (``pd_kp``, ``pd_kd``), each as below |
+    | assist | None: off | True (default gains) or ``{"kp": 1500, "kd": 150, "kp_yaw": 300, "kd_yaw": 30}`` |
     | reset_noise_scale | 0.01 | scale of the noise on the initial joint state |
     | render_mode | None | "rgb_array" (headless, TinyRenderer) or "human" (PyBullet's GUI) |
-    | width, height | 320, 240 | size of rgb_array frames |
+    | render_size | (320, 240) | size of rgb_array frames (``width``, ``height``) |
     | substep_hooks | () | extra hooks around every physics step, after the aid and the contacts (``substeps.py``) |
-    | pushes | () | ``[[time_s, fx, fy, fz, duration_s], ...]``: world-frame N at the whole body's centre of mass |
-    | ground_slope | 0.0 | degrees; the plane tilted so that +x is uphill for positive values |
-    | friction_schedule | () | ``[[time_s, friction], ...]``: the ground's friction from that time on (unannounced) |
 
-    The last three are the robustness lab's perturbations (``perturbations/``, ``docs/robustness.md``): substep
-    hooks after the env's own, and their defaults change nothing, so they need no new version. On a slope
+    The aid's flat keywords: ``balance_assist``, ``assist_kp``, ``assist_kd``, ``assist_kp_yaw``, ``assist_kd_yaw``.
+    The physics': ``frame_skip`` 4, ``physics_hz`` 240, ``physics_rate_contacts`` True, ``physics_rate_power``
+    False, ``foot_friction`` 1.0. The servo gains: a number, one per joint or ``{name part: gain}``. The
+    forward task's flat keywords (``tasks/forward.py``): ``forward_reward_weight`` 1.0, ``ctrl_cost_weight`` 0.0,
+    ``healthy_reward`` 0.0, ``fall_penalty`` 0.0, ``healthy_z_range`` (0.8, 2.0), ``terminate_when_unhealthy`` True.
+    The arena's (``arenas/``): ``ground_friction`` (1.0; 0.1 for Slippery: the plane's lateral friction, about
+    the contact's), ``pushes`` (``[[time_s, fx, fy, fz, duration_s], ...]``: world-frame N at the whole
+    body's centre of mass), ``ground_slope`` (degrees, +x uphill), ``friction_schedule`` (``[[time_s, friction],
+    ...]``: the ground's friction from that time on, unannounced); their defaults change nothing. On a slope
     ``x_position`` stays horizontal and ``torso_z`` (observation, ``info``, healthy range) is the torso's height
     above the ground under it. ``info["push_force"]`` is the mean push force over the step's physics steps (N,
-    world frame, zeros without a push).
+    world frame, zeros without a push). ``physics_rate_contacts`` counts foot contacts after every physics step
+    (False: once per control step); ``physics_rate_power`` gives ``mechanical_power`` averaged over the physics
+    steps (False: sampled at the end).
 
     ``env.set_assist(kp, kd)`` changes the aid between episodes (a curriculum lowers it this way;
     ``docs/balance_aid.md``).
@@ -224,89 +232,73 @@ class HumanoidWalkEnv(gym.Env):
         self,
         model: str = "humanoid17",
         control: str = "position",
-        ground_friction: float = HIGH_FRICTION,
-        foot_friction: float = 1.0,
-        frame_skip: int = 4,
-        physics_hz: float = 240.0,
-        balance_assist: bool = False,
-        physics_rate_contacts: bool = True,
-        physics_rate_power: bool = False,
-        assist_kp: float = 1500.0,
-        assist_kd: float = 150.0,
-        assist_kp_yaw: float = 300.0,
-        assist_kd_yaw: float = 30.0,
-        pd_kp: float | Sequence[float] | Mapping[str, float] | None = None,
-        pd_kd: float | Sequence[float] | Mapping[str, float] | None = None,
-        forward_reward_weight: float = 1.0,
-        ctrl_cost_weight: float = 0.0,
-        healthy_reward: float = 0.0,
-        healthy_z_range: tuple[float, float] = (0.8, 2.0),
-        terminate_when_unhealthy: bool = True,
-        fall_penalty: float = 0.0,
+        task: Task | str | Mapping[str, Any] | None = None,
+        arena: Arena | Mapping[str, Any] | None = None,
+        physics: Mapping[str, Any] | None = None,
+        servos: Mapping[str, Any] | None = None,
+        assist: bool | Mapping[str, float] | None = None,
         reset_noise_scale: float = 0.01,
         render_mode: str | None = None,
-        width: int = 320,
-        height: int = 240,
+        render_size: tuple[int, int] = (320, 240),
         substep_hooks: Sequence[Any] = (),
-        pushes: Sequence[Sequence[float]] = (),
-        ground_slope: float = 0.0,
-        friction_schedule: Sequence[Sequence[float]] = (),
+        **flat: Any,
     ) -> None:
         # Every constructor argument, first thing (so arguments added later are kept too): a pickled
         # or deep-copied env is rebuilt from them, then its world is restored (``__setstate__``).
-        self._init_kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
-        # 1. Arguments checked.
-        check_arguments(
-            model, control, ground_friction, foot_friction, frame_skip, physics_hz, forward_reward_weight,
-            ctrl_cost_weight, healthy_reward, healthy_z_range, reset_noise_scale, render_mode, width, height,
-        )  # fmt: skip
+        self._init_kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__", "flat")}
+        self._init_kwargs.update(flat)
+        # 1. Arguments sorted into their groups (flat keywords of v0/v1 included) and checked.
+        groups = split_flat(flat)
+        physics_ = merged("physics", physics, groups.get("physics", {}), PHYSICS_DEFAULTS)
+        servos_ = merged("servos", servos, groups.get("servos", {}), SERVO_DEFAULTS)
+        assist_ = assist_settings(assist, groups.get("assist", {}))
+        check_arguments(model, control, physics_, reset_noise_scale, render_mode)
+        self.width, self.height = render_size_of(render_size, groups.get("render_size", {}))
         extra_hooks = check_hooks(substep_hooks)
-        perturbations = PerturbationOptions(pushes, ground_slope, friction_schedule)
-        self._fall_penalty = check_number("fall_penalty", fall_penalty, 0.0)
-        self._fall_cost = 0.0  # the penalty paid on the last step (0 unless it fell there)
-        self._mean_power = 0.0  # physics_rate_power: the last control step's mean mechanical power (W)
+        self.arena = _arena_of(arena, groups.get("arena", {}))
+        #: The task: reward, termination and the reward terms in ``info`` (``tasks/``).
+        self.task = make_task(task, groups.get("task", {}))
         self.model = model
         self.control = control
-        self.ground_friction = float(ground_friction)
-        self.balance_assist = bool(balance_assist)
-        self.physics_rate_contacts = bool(physics_rate_contacts)
-        self.physics_rate_power = bool(physics_rate_power)
-        self._forward_reward_weight = float(forward_reward_weight)
-        self._ctrl_cost_weight = float(ctrl_cost_weight)
-        self._healthy_reward = float(healthy_reward)
-        self._healthy_z_range = (float(healthy_z_range[0]), float(healthy_z_range[1]))
-        self._terminate_when_unhealthy = bool(terminate_when_unhealthy)
+        self.ground_friction = self.arena.ground_friction
+        self.balance_assist = assist_ is not None
+        self.physics_rate_contacts = bool(physics_["physics_rate_contacts"])
+        self.physics_rate_power = bool(physics_["physics_rate_power"])
         self._reset_noise_scale = float(reset_noise_scale)
         self.render_mode = render_mode
-        self.width, self.height = int(width), int(height)
-        # 2. Parts built: the world, the body, the actuator, what runs at the physics rate.
-        self._build_world(int(frame_skip), float(physics_hz), foot_friction, extra_hooks, perturbations)
-        self._build_actuator(pd_kp, pd_kd)
-        self._build_substeps((assist_kp, assist_kd, assist_kp_yaw, assist_kd_yaw), extra_hooks)
+        self._mean_power = 0.0  # physics_rate_power: the last control step's mean mechanical power (W)
+        # 2. Parts built: the world (arena and body), the actuator, what runs at the physics rate.
+        frame_skip, physics_hz = int(physics_["frame_skip"]), float(physics_["physics_hz"])
+        self._build_world(frame_skip, physics_hz, physics_["foot_friction"], extra_hooks)
+        self._build_actuator(servos_["kp"], servos_["kd"])
+        self._build_substeps(assist_, extra_hooks)
+        self.task.bind(self)
+        # Observation and action hooks, empty here: a sensor model (noise, bias) maps the observation the agent
+        # sees, ``observe(obs) -> obs``; a control delay maps the agent's action before the actuator,
+        # ``act(action) -> action``; each also gets ``reset(env)`` at every reset, after the body's reset.
+        # The body's true state (reward, termination, info) is never filtered; the episode record keeps the
+        # agent's actions, so a pickled copy replays through the same hooks.
+        self._observation_hooks: list[Any] = []
+        self._action_hooks: list[Any] = []
         # 3. Spaces declared.
         self._declare_spaces()
         # 4. The start pose, kept as a physics snapshot that every reset restores.
         self._take_start_snapshot()
 
-    def _build_world(
-        self, frame_skip: int, physics_hz: float, foot_friction: float, extra_hooks: list,
-        perturbations: PerturbationOptions,
-    ) -> None:  # fmt: skip
+    def _build_world(self, frame_skip: int, physics_hz: float, foot_friction: float, extra_hooks: list) -> None:
         # Whatever runs at the physics rate (the aid, the contact counter, the pd servos, a hook) needs one
         # physics step per stepSimulation call; otherwise v0's stepping: one call per control step.
         self._one_call = not (
             self.balance_assist or self.physics_rate_contacts or ACTUATORS[self.control].needs_substeps or extra_hooks
-            or perturbations.needs_substeps or self.physics_rate_power
+            or self.arena.needs_substeps or self.physics_rate_power
         )
         gui = self.render_mode == "human"
         self._sim = Simulation(physics_hz, frame_skip, manual_substeps=not self._one_call, gui=gui)
-        ground = self._sim.add_ground(self.ground_friction, perturbations.ground_orientation)
+        ground = self._sim.add_ground(self.ground_friction, self.arena.ground_orientation)
         self.body = Humanoid(self._sim.client, self.model, ground, foot_friction)
-        #: The robustness lab's pushes, slope and friction changes (``perturbations/``); inert by default.
-        self.ground_slope = perturbations.ground_slope
-        self._perturbations = WorldPerturbations(
-            perturbations, self._sim.client, self.body, ground, self.ground_friction, physics_hz
-        )
+        #: The arena in this env's world: pushes, slope and friction changes (``arenas/``); inert by default.
+        self.ground_slope = self.arena.ground_slope
+        self._world = self.arena.build(self._sim.client, self.body, ground, physics_hz)
         self.dt = self._sim.dt
         #: Seconds per physics step.
         self.physics_dt = 1.0 / physics_hz
@@ -339,12 +331,13 @@ class HumanoidWalkEnv(gym.Env):
             physics_dt=self.physics_dt, one_call=self._one_call, aided=self.balance_assist, pd_kp=kp, pd_kd=kd,
         )  # fmt: skip
 
-    def _build_substeps(self, assist_gains: tuple[float, float, float, float], extra_hooks: list) -> None:
+    def _build_substeps(self, assist_gains: Mapping[str, float] | None, extra_hooks: list) -> None:
         hooks: list = []
         self._assist: BalanceAssist | None = None
         self._assist_gains: tuple[float, float] | None = None  # set by set_assist
-        if self.balance_assist:
-            self._assist = BalanceAssist(*assist_gains)
+        if assist_gains is not None:
+            g = assist_gains
+            self._assist = BalanceAssist(g["kp"], g["kd"], g["kp_yaw"], g["kd_yaw"])
             hooks.append(AssistHook(self._assist, self._sim.client, self.body.body_id))
         # Read once per physics step for both feet; at the control rate (one call) once per control step.
         feet = (self.body.left_foot, self.body.right_foot)
@@ -357,7 +350,7 @@ class HumanoidWalkEnv(gym.Env):
         if self.physics_rate_power:
             self._power = PowerHook(self._actuator, self._sim.client, self.body.body_id, self.body.joint_ids)
             hooks.append(self._power)
-        hooks.extend(self._perturbations.hooks)  # pushes, friction changes (the options'; none by default)
+        hooks.extend(self._world.hooks)  # the arena's pushes, friction changes (none by default)
         hooks.extend(extra_hooks)  # the caller's, after the env's own
         self._substeps = SubstepLoop(self._sim, self._actuator, hooks)
 
@@ -386,7 +379,7 @@ class HumanoidWalkEnv(gym.Env):
         self._state: BodyState = self.body.read()
         self._obs = self._observation(self._state)
         self._x_velocity = 0.0
-        self._ctrl_cost = 0.0
+        self.task.reset(self._world.height(self._state.position))
         self._assist_torque: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self._assist_power = self._assist_positive_power = 0.0
         self._push_force: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -441,28 +434,18 @@ class HumanoidWalkEnv(gym.Env):
         """The joint angles of the last step, radians, in action order."""
         return self._state.joint_positions.copy()
 
-    # ------------------------------------------------------------------ reward terms
+    # ------------------------------------------------------------------ the task's view of the body
     @property
     def is_healthy(self) -> bool:
-        low, high = self._healthy_z_range
-        return low < self._perturbations.height(self._state.position) < high
-
-    @property
-    def healthy_reward(self) -> float:
-        return float(self.is_healthy) * self._healthy_reward
-
-    @property
-    def forward_reward(self) -> float:
-        return self._forward_reward_weight * self._x_velocity
-
-    def control_cost(self, action: np.ndarray) -> float:
-        return self._ctrl_cost_weight * float(np.dot(action, action))
+        """Whether the torso stands inside the task's ``healthy_z_range`` now."""
+        return self.task.is_healthy(self._world.height(self._state.position))
 
     # ------------------------------------------------------------------ gymnasium API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
         self._record.start(self.np_random)  # the random state this reset draws from, for pickling
         self._sim.restore_state(self._snapshot)
+        self._world.start_episode(self.np_random)  # a randomising arena draws this episode's ground here
         n = self.body.n_joints
         s = self._reset_noise_scale
         q = np.clip(self._initial_q + self.np_random.uniform(-s, s, n), self.joint_lower, self.joint_upper)
@@ -476,19 +459,26 @@ class HumanoidWalkEnv(gym.Env):
         self._state = self.body.read(self._contacts.pressing)
         self._obs = self._observation(self._state)
         self._x_velocity = 0.0
-        self._ctrl_cost = 0.0
-        self._fall_cost = 0.0
+        self.task.reset(self._world.height(self._state.position))
         self._mean_power = 0.0
         self._assist_torque = (0.0, 0.0, 0.0)
         self._assist_power = self._assist_positive_power = 0.0
         self._push_force = (0.0, 0.0, 0.0)
+        for hook in self._action_hooks:
+            hook.reset(self)
+        obs = self._obs.copy()
+        for hook in self._observation_hooks:
+            hook.reset(self)
+            obs = hook.observe(obs)
         if self.render_mode == "human":
             self.render()
-        return self._obs.copy(), self._info(physics_error=False)
+        return obs, self._info(False, self._mechanical_power(self._state))
 
     def step(self, action):
         action = self._checked_action(action)
         self._record.add(action)
+        for hook in self._action_hooks:
+            action = hook.act(action)
         x_before = self._state.position[0]
         self._actuator.command(action)
         self._substeps.run(self)
@@ -496,33 +486,24 @@ class HumanoidWalkEnv(gym.Env):
             self._mean_power = self._power.pop_mean()
         if self._assist is not None:
             self._assist_torque, self._assist_power, self._assist_positive_power = self._assist.pop_means()
-        self._push_force = self._perturbations.push_force()
+        self._push_force = self._world.push_force()
         state = self.body.read(self._contacts.pressing)  # the counter read the last physics step's contacts
         obs = self._observation(state)
 
         if not _finite_state(state, obs):
-            # Keep the last good state and observation; end the episode instead of returning NaNs.
-            info = self._info(physics_error=True)
-            return self._obs.copy(), 0.0, True, False, info
+            # Keep the last good state and observation; end the episode instead of returning NaNs (no reward,
+            # the task's terms of the last good step).
+            return self._seen(self._obs), 0.0, True, False, self._info(True, self._mechanical_power(self._state))
 
-        was_healthy = self.is_healthy  # before this step (a fall is the step that leaves the healthy range)
         self._state = state
         self._x_velocity = (state.position[0] - x_before) / self.dt
-        self._ctrl_cost = self.control_cost(action) if self._ctrl_cost_weight else 0.0
         self._obs = obs
-        # The reward terms once (the properties compute the same for callers between steps).
-        low, high = self._healthy_z_range
-        healthy = low < self._perturbations.height(state.position) < high
-        forward_reward = self._forward_reward_weight * self._x_velocity
-        healthy_reward = float(healthy) * self._healthy_reward
-        reward = forward_reward - self._ctrl_cost + healthy_reward
-        self._fall_cost = self._fall_penalty if (self._fall_penalty and was_healthy and not healthy) else 0.0
-        if self._fall_cost:
-            reward -= self._fall_cost
-        terminated = self._terminate_when_unhealthy and not healthy
+        power = self._mechanical_power(state)
+        # Reward and termination: the task's, in one place.
+        reward, terminated = self.task.step(action, self._x_velocity, self._world.height(state.position), power)
         if self.render_mode == "human":
             self.render()
-        return obs.copy(), reward, terminated, False, self._info(False, forward_reward, healthy_reward)
+        return self._seen(obs), reward, terminated, False, self._info(False, power)
 
     def render(self):
         if self.render_mode is None:
@@ -581,7 +562,7 @@ class HumanoidWalkEnv(gym.Env):
         out = np.empty(10 + 2 * n + 4, dtype=np.float32)
         roll, pitch, yaw = euler_from_quaternion(s.orientation)
         (vx, vy, vz), (wx, wy, wz) = s.linear_velocity, s.angular_velocity
-        height = self._perturbations.height(s.position)  # z on the level plane
+        height = self._world.height(s.position)  # z on the level plane
         out[:10] = (height, roll, pitch, yaw, vx, vy, vz, wx, wy, wz)  # one conversion for the torso's ten
         out[10 : 10 + n] = (s.joint_positions - self._joint_mid) / self._joint_half
         out[10 + n : 10 + 2 * n] = s.joint_velocities * JOINT_VELOCITY_SCALE
@@ -595,22 +576,24 @@ class HumanoidWalkEnv(gym.Env):
             return self._mean_power
         return float(np.abs(self._actuator.applied_torques(s) * s.joint_velocities).sum())
 
-    def _info(
-        self, physics_error: bool, forward_reward: float | None = None, healthy_reward: float | None = None
-    ) -> dict[str, Any]:
+    def _seen(self, obs: np.ndarray) -> np.ndarray:
+        """The observation the agent gets: a copy, through the observation hooks (none by default)."""
+        obs = obs.copy()
+        for hook in self._observation_hooks:
+            obs = hook.observe(obs)
+        return obs
+
+    def _info(self, physics_error: bool, power: float) -> dict[str, Any]:
         s = self._state
         return {
             "x_position": s.position[0],
             "y_position": s.position[1],
             "x_velocity": self._x_velocity,
-            "torso_z": self._perturbations.height(s.position),
-            "forward_reward": self.forward_reward if forward_reward is None else forward_reward,
-            "ctrl_cost": self._ctrl_cost,
-            "healthy_reward": self.healthy_reward if healthy_reward is None else healthy_reward,
-            "fall_penalty": self._fall_cost,
+            "torso_z": self._world.height(s.position),
+            **self.task.terms,
             "left_foot_contact": s.left_contact,
             "right_foot_contact": s.right_contact,
-            "mechanical_power": self._mechanical_power(s),
+            "mechanical_power": power,
             "foot_contacts": self._contacts.totals(),
             "assist_torque": self._assist_torque,
             "assist_power": self._assist_power,
@@ -624,8 +607,28 @@ class HumanoidWalkEnv(gym.Env):
 #: What belongs to the env's own PyBullet client and is built anew when a pickled env is restored.
 _REBUILT_ON_UNPICKLE = frozenset(
     {"_sim", "body", "_actuator", "_contacts", "_substeps", "_snapshot", "_init_kwargs", "_assist",
-     "_perturbations", "_power"}
+     "_world", "_power", "arena"}
 )
+
+
+def _arena_of(value: Arena | Mapping[str, Any] | None, flat: Mapping[str, Any]) -> Arena:
+    """The env's arena from its ``arena`` argument and the flat keywords (``ground_friction=...``)."""
+    if isinstance(value, Arena):
+        # The id's registration passes ground_friction flat: agreeing values are fine, differing ones ambiguous.
+        checked = Arena.of(dict(flat))
+        differ = sorted(k for k in flat if getattr(checked, k) != getattr(value, k))
+        if differ:
+            raise ValueError(
+                f"arena: {differ} differ between the Arena passed as arena= and the keywords (or the id's "
+                "registration, e.g. a Slippery id's ground_friction): set them on the Arena, or use a mapping"
+            )
+        return value
+    if value is not None and not isinstance(value, Mapping):
+        raise ValueError(f"arena must be an Arena, a mapping of {list(Arena.options)} or None, got {value!r}")
+    both = sorted(set(value or {}) & set(flat))
+    if both:
+        raise ValueError(f"arena: {both} given both in arena= and as flat keywords: give each once")
+    return Arena.of({**(value or {}), **flat})
 
 
 def _finite_state(s: BodyState, obs: np.ndarray) -> bool:

@@ -27,7 +27,7 @@ def test_a_push_adds_its_impulse_to_the_whole_body_momentum():
     push = [0.5, 150.0, -100.0, 0.0, 0.2]  # 30, -20 N s
     env = gym.make("HumanoidWalk-v1", ground_friction=0.0, pushes=[push], **PD).unwrapped
     env.reset(seed=0)
-    com = env._perturbations.pushes.centre_of_mass
+    com = env._world.pushes.centre_of_mass
     a = _hold(env)
     positions, forces = [com()], []
     for _ in range(60):
@@ -93,7 +93,7 @@ def test_the_slope_tilts_the_ground_uphill_along_x_and_heights_follow_it():
     uphill = (3.0, pos[1], pos[2] + 3.0 * math.tan(math.radians(8.0)))
     client.resetBasePositionAndOrientation(env.body.body_id, uphill, orn)
     env._state = env.body.read()
-    assert math.isclose(env._info(False)["torso_z"], obs[0], abs_tol=1e-4) and env.is_healthy
+    assert math.isclose(env._info(False, 0.0)["torso_z"], obs[0], abs_tol=1e-4) and env.is_healthy
     env.close()
     level.close()
 
@@ -110,14 +110,14 @@ def test_a_slope_run_with_a_friction_change_and_a_push_replays_bit_for_bit(copie
         obs = original.step(action)[0]
         reference.step(action)
     twin = copier(original)
-    assert twin.unwrapped._perturbations.friction.friction == 0.05
+    assert twin.unwrapped._world.friction.friction == 0.05
     for _ in range(30):  # through the push and back onto friction 1.0
         action, state = gait.predict(obs, state)
         out_ref, out_twin = reference.step(action), twin.step(action)
         np.testing.assert_array_equal(out_ref[0], out_twin[0])
         assert out_ref[4]["push_force"] == out_twin[4]["push_force"] and out_ref[1] == out_twin[1]
         obs = out_ref[0]
-    assert twin.unwrapped._perturbations.friction.friction == 1.0
+    assert twin.unwrapped._world.friction.friction == 1.0
     for env in (original, reference, twin):
         env.close()
 

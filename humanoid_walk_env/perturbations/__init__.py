@@ -1,26 +1,23 @@
-"""Perturbations of the world for the robustness lab (``docs/robustness.md``): pushes at the centre of mass, a
-sloped ground and a ground whose friction changes mid-episode. Each is an env option (``pushes``,
-``ground_slope``, ``friction_schedule``) whose default changes nothing; the pushes and the friction change are
-substep hooks (``reset()`` at each env reset, ``before_substep()`` before each physics step)."""
+"""The old home of the perturbations, which are now the arena's (``humanoid_walk_env.arenas``): re-exported."""
 
-from humanoid_walk_env.perturbations.friction_schedule import FrictionScheduleHook, check_friction_schedule
-from humanoid_walk_env.perturbations.pushes import Push, PushHook, check_pushes
-from humanoid_walk_env.perturbations.slope import (
+from humanoid_walk_env.arenas import (
     MAX_SLOPE_DEG,
+    FrictionScheduleHook,
+    Push,
+    PushHook,
+    check_friction_schedule,
     check_ground_slope,
+    check_pushes,
     ground_height,
     plane_orientation,
     start_lift,
 )
-from humanoid_walk_env.perturbations.world import PerturbationOptions, WorldPerturbations
 
 __all__ = [
     "MAX_SLOPE_DEG",
     "FrictionScheduleHook",
-    "PerturbationOptions",
     "Push",
     "PushHook",
-    "WorldPerturbations",
     "check_friction_schedule",
     "check_ground_slope",
     "check_pushes",

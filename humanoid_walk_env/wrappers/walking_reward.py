@@ -1,22 +1,25 @@
-"""WalkingReward: a reward for walking at a target speed, which does not pay for falling forward.
+"""WalkingReward: the walking task's reward on any env that reports ``x_velocity`` (a thin adapter).
 
-The env's default reward is dx/dt (the paper's "forward fast"), which pays for a final lunge. A learner that is
-to walk *better* than its controller needs a reward that prefers a steady walk at a speed to a fast fall:
-speed tracking, an alive term, a fall penalty and an energy cost, each term reported in ``info``.
+The reward itself is :class:`humanoid_walk_env.tasks.WalkingTask`'s, in one place: this wrapper feeds it the
+step's facts from ``info`` and ``terminated``, so a residual learner on a v1 env (whose own task is v1's frozen
+dx/dt) trains on the walking reward. On ``HumanoidWalk-v2`` the env's own task is already the walking task.
 """
 
 from __future__ import annotations
 
-import math
 from typing import Any, SupportsFloat
 
 import gymnasium as gym
 
+from humanoid_walk_env.checks import check_number
+from humanoid_walk_env.tasks import WalkingTask
 
-def _number(name: str, value: Any, low: float = 0.0) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < low:
-        raise ValueError(f"{name} must be a finite number >= {low}, got {value!r}")
-    return float(value)
+
+def _number(name: str, value: Any) -> float:
+    try:
+        return check_number(name, value, 0.0)
+    except ValueError:
+        raise ValueError(f"{name} must be a finite number >= 0.0, got {value!r}") from None
 
 
 class WalkingReward(gym.Wrapper, gym.utils.RecordConstructorArgs):
@@ -31,8 +34,9 @@ class WalkingReward(gym.Wrapper, gym.utils.RecordConstructorArgs):
     - *fall* = ``fall_penalty`` once, on the step the episode terminates (a fall or a physics error; not a
       time limit).
 
-    ``info`` holds ``reward_tracking``, ``reward_alive``, ``reward_energy``, ``reward_fall`` and the env's own
-    reward as ``env_reward``.
+    These are ``WalkingTask``'s terms with ``healthy_reward=alive_bonus``, "standing" read as "the episode goes
+    on" and "a fall" as "the episode terminates". ``info`` holds ``reward_tracking``, ``reward_alive``,
+    ``reward_energy``, ``reward_fall`` and the env's own reward as ``env_reward``.
 
     :param env: a HumanoidWalkEnv, possibly wrapped (any wrapper that reports ``x_velocity``)
     :param target_speed: forward speed the reward peaks at, m/s (> 0)
@@ -63,20 +67,20 @@ class WalkingReward(gym.Wrapper, gym.utils.RecordConstructorArgs):
         self.alive_bonus = _number("alive_bonus", alive_bonus)
         self.fall_penalty = _number("fall_penalty", fall_penalty)
         self.energy_weight = _number("energy_weight", energy_weight)
-        self._weight = 0.0
+        self.task = WalkingTask(
+            target_speed=self.target_speed, speed_weight=self.speed_weight, healthy_reward=self.alive_bonus,
+            fall_penalty=self.fall_penalty, energy_weight=self.energy_weight,
+        )  # fmt: skip
         if self.energy_weight > 0:
             # m g from the body's links (the env knows its mass); only needed when energy is weighed.
-            self._weight = float(env.get_wrapper_attr("total_mass")) * 9.81
+            self.task.bind(_Mass(env))
 
     def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
         obs, env_reward, terminated, truncated, info = self.env.step(action)
-        v = float(info["x_velocity"])
-        tracking = self.speed_weight * (1.0 - abs(v - self.target_speed) / self.target_speed)
-        alive = 0.0 if terminated else self.alive_bonus
-        energy = 0.0
-        if self.energy_weight > 0:
-            energy = self.energy_weight * float(info.get("mechanical_power", 0.0)) / self._weight
-        fall = self.fall_penalty if terminated else 0.0
+        power = float(info.get("mechanical_power", 0.0)) if self.energy_weight > 0 else 0.0
+        reward, (tracking, alive, energy, fall) = self.task.reward_terms(
+            float(info["x_velocity"]), not terminated, terminated, power
+        )
         info = {
             **info,
             "env_reward": float(env_reward),
@@ -85,4 +89,11 @@ class WalkingReward(gym.Wrapper, gym.utils.RecordConstructorArgs):
             "reward_energy": energy,
             "reward_fall": fall,
         }
-        return obs, tracking + alive - energy - fall, terminated, truncated, info
+        return obs, reward, terminated, truncated, info
+
+
+class _Mass:
+    """The wrapped env's ``total_mass``, read through its wrappers (what ``WalkingTask.bind`` needs)."""
+
+    def __init__(self, env: gym.Env) -> None:
+        self.total_mass = env.get_wrapper_attr("total_mass")

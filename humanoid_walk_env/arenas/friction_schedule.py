@@ -13,7 +13,7 @@ from typing import Any
 
 from pybullet_utils.bullet_client import BulletClient
 
-from humanoid_walk_env.perturbations._checks import entries
+from humanoid_walk_env.arenas._checks import entries
 
 SHAPE = "[time_s, friction]"
 

@@ -17,7 +17,7 @@ import numpy as np
 import pybullet
 from pybullet_utils.bullet_client import BulletClient
 
-from humanoid_walk_env.perturbations._checks import entries
+from humanoid_walk_env.arenas._checks import entries
 
 SHAPE = "[time_s, fx, fy, fz, duration_s]"
 
