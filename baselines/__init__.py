@@ -1,5 +1,5 @@
-"""Baselines: a random actor, the hand-coded gait (also the neural-net agent's teacher), and
-Stable-Baselines3's DQN, PPO and SAC built from one place."""
+"""The fixed controllers the learners stand on or learn from (BalancedGait, the hand-coded gait, a random actor)
+and Stable-Baselines3's DQN, PPO and SAC built from one place."""
 
 from baselines import sb3
 from baselines.balanced_gait import BalancedGait, BalancedGaitGains

@@ -2,11 +2,26 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
+
+
+def env_reader(env: gym.Env | VecEnv) -> Callable[[str], Any]:
+    """A function that reads an attribute of the env through its wrappers (a VecEnv's first env).
+
+    :raises ValueError: ``env`` is neither a gymnasium Env nor an SB3 VecEnv
+    """
+    if isinstance(env, VecEnv):
+        # get_attr goes through the wrappers (get_wrapper_attr) and works across processes.
+        return lambda name: env.get_attr(name, indices=[0])[0]
+    if isinstance(env, gym.Env):
+        return env.get_wrapper_attr
+    raise ValueError(f"env must be a gymnasium Env or an SB3 VecEnv, got {type(env).__name__}")
 
 
 @dataclass(frozen=True)
@@ -32,16 +47,7 @@ class JointSpace:
 
         :param env: the env the policy will act in
         """
-        if isinstance(env, VecEnv):
-            # get_attr goes through the wrappers (get_wrapper_attr) and works across processes.
-            def read(name: str):
-                return env.get_attr(name, indices=[0])[0]
-        elif isinstance(env, gym.Env):
-
-            def read(name: str):
-                return env.get_wrapper_attr(name)
-        else:
-            raise ValueError(f"env must be a gymnasium Env or an SB3 VecEnv, got {type(env).__name__}")
+        read = env_reader(env)
         try:
             return cls(
                 joint_names=tuple(read("joint_names")),

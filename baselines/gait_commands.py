@@ -3,7 +3,7 @@ env wrapper factory the CLI's YAML files name (``baselines.gait_commands.wrap_ga
 
 - :class:`CommandedGait`: the hand-coded gait with a per-decision cadence and stride (open loop: on v0
   it walks only with the aid; it is the stand-in until a balancing controller takes its place).
-- ``baselines.BalancedGait`` (issue 11) needs no adapter: it has ``set_command`` (target speed, heading,
+- ``baselines.BalancedGait`` needs no adapter: it has ``set_command`` (target speed, heading,
   step offsets), ``command_names`` and ``phase``; :func:`wrap_gait_commands` gives it target speeds.
 """
 
@@ -18,6 +18,9 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
 from baselines._joint_space import JointSpace
+from baselines._observations import FixedPolicy
+from baselines._settings import check_number
+from baselines.balanced_gait import BalancedGait
 from humanoid_walk_env.gait_pattern import BoundGait, GaitPattern
 from humanoid_walk_env.wrappers import ControllerCommandActions, WalkingReward
 
@@ -35,7 +38,7 @@ def _check_command(command: Mapping[str, float], allowed: Sequence[str]) -> dict
     return out
 
 
-class CommandedGait:
+class CommandedGait(FixedPolicy):
     """The hand-coded gait (:class:`humanoid_walk_env.gait_pattern.GaitPattern`) with two commands:
 
     - ``cadence``: the cycle's rate relative to ``cycle_steps`` (1.0: one cycle per ``cycle_steps``);
@@ -55,9 +58,9 @@ class CommandedGait:
         self.joints = JointSpace.of(env)
         if cycle_steps is None:
             cycle_steps = round(1.0 / self.joints.dt)
-        if isinstance(cycle_steps, bool) or not isinstance(cycle_steps, (int, np.integer)) or cycle_steps < 2:
-            raise ValueError(f"cycle_steps must be an integer >= 2 control steps, got {cycle_steps!r}")
+        check_number(cycle_steps, "cycle_steps (control steps)", low=2, integer=True)
         self.cycle_steps = int(cycle_steps)
+        self._n_obs = len(self.joints.observation_names)
         self.pattern = pattern if pattern is not None else GaitPattern()
         self._bound: dict[float, BoundGait] = {}
         self.cadence = 1.0
@@ -84,30 +87,11 @@ class CommandedGait:
             self._bound[self.stride] = gait
         return gait
 
-    def predict(
-        self,
-        observation: np.ndarray,
-        state: np.ndarray | None = None,
-        episode_start: np.ndarray | None = None,
-        deterministic: bool = True,
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Normalised position actions for one observation or a batch, and the next phases.
-
-        :param observation: the env's observation(s)
-        :param state: the phases the previous call returned (None: all 0)
-        :param episode_start: per env, True where an episode begins (its phase restarts at 0)
-        :param deterministic: unused (the gait is deterministic)
-        """
-        obs = np.asarray(observation)
-        n = 1 if obs.ndim == 1 else obs.shape[0]
-        phase = np.zeros(n) if state is None else np.array(state, dtype=np.float64).reshape(n)
-        if episode_start is not None:
-            phase[np.asarray(episode_start, dtype=bool).reshape(n)] = 0.0
+    def _act_batch(self, batch: np.ndarray, phase: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Normalised position actions and the next phases (``predict``: FixedPolicy; no state: all 0)."""
         gait = self._gait()
-        targets = gait.targets(float(phase[0]))[None] if n == 1 else gait.targets(phase)
-        actions = self.joints.to_action(targets)
-        next_phase = (phase + self.cadence / self.cycle_steps) % 1.0
-        return (actions[0] if obs.ndim == 1 else actions), next_phase
+        targets = gait.targets(float(phase[0]))[None] if len(phase) == 1 else gait.targets(phase)
+        return self.joints.to_action(targets), (phase + self.cadence / self.cycle_steps) % 1.0
 
 
 #: Commands of :func:`wrap_gait_commands` when none are given (BalancedGait's: the "sustainable" set below).
@@ -120,10 +104,10 @@ DEFAULT_COMMANDS = {
         {"cadence": 1.0, "stride": 1.3},
     ],
 }
-#: BalancedGait's first default set (issue 18), its default speed first then slower and faster ones: the set
+#: BalancedGait's first default set, its default speed first then slower and faster ones: the set
 #: docs/learners_unaided.md measured the learners with, and the shipped dqn and nn-delayed-q v1 walkers' (their
 #: config.yml names it). Two of its four speeds are known falls (1.3 and 1.6 m/s: BalancedGait falls there on
-#: every reset), so it is no longer the default (issue 21); pass it as ``commands`` to reproduce those runs.
+#: every reset), so it is no longer the default; pass it as ``commands`` to reproduce those runs.
 WIDE_SPEEDS: list[dict[str, float]] = [{"target_speed": v} for v in (1.0, 0.7, 1.3, 1.6)]
 
 
@@ -159,18 +143,11 @@ def balanced_commands(controller: Any, name: str) -> list[dict[str, float]]:
     ]
 
 
-def wrap_gait_commands(
-    env: gym.Env,
-    controller: str = "balanced",
-    commands: Sequence[Mapping[str, float]] | str | None = None,
-    decision_interval: int = 10,
-    initial_command: int = 0,
-    append_command: bool = True,
-    append_phase: bool = False,
-    record_controller: bool = False,
-    controller_kwargs: Mapping[str, Any] | None = None,
-    reward: Mapping[str, Any] | None = None,
-) -> ControllerCommandActions:
+def wrap_gait_commands(env: gym.Env, controller: str = "balanced",
+                       commands: Sequence[Mapping[str, float]] | str | None = None, decision_interval: int = 10,
+                       initial_command: int = 0, append_command: bool = True, append_phase: bool = False,
+                       record_controller: bool = False, controller_kwargs: Mapping[str, Any] | None = None,
+                       reward: Mapping[str, Any] | None = None) -> ControllerCommandActions:  # fmt: skip
     """``ControllerCommandActions`` over a controller built here, for an rl-zoo3 ``env_wrapper`` entry.
 
     :param env: a HumanoidWalk env
@@ -192,28 +169,23 @@ def wrap_gait_commands(
         if not isinstance(reward, Mapping):
             raise ValueError(f"reward must be a mapping of WalkingReward's arguments or None, got {reward!r}")
         env = WalkingReward(env, **dict(reward))
-    kwargs = dict(controller_kwargs or {})
-    if controller == "hand-coded":
-        steered: Any = CommandedGait(env, **kwargs)
-    elif controller == "balanced":
-        from baselines.balanced_gait import BalancedGait  # issue 11's controller: it takes commands itself
-
-        steered = BalancedGait(env, **kwargs)
-    else:
-        raise ValueError(f"controller must be 'balanced' or 'hand-coded', got {controller!r}")
+    steered = _controller(env, controller, dict(controller_kwargs or {}))
     if commands is None and controller == "balanced":
         commands = "sustainable"  # not WIDE_SPEEDS: two of its speeds are known falls
     if isinstance(commands, str):
         if controller != "balanced":
             raise ValueError(f"commands: named sets are BalancedGait's (controller='balanced'), got {commands!r}")
         commands = balanced_commands(steered, commands)
-    return ControllerCommandActions(
-        env,
-        steered,
-        DEFAULT_COMMANDS[controller] if commands is None else commands,
-        decision_interval=decision_interval,
-        initial_command=initial_command,
-        append_command=append_command,
-        append_phase=append_phase,
-        record_controller=record_controller,
-    )
+    commands = DEFAULT_COMMANDS[controller] if commands is None else commands
+    return ControllerCommandActions(env, steered, commands, decision_interval=decision_interval,
+                                    initial_command=initial_command, append_command=append_command,
+                                    append_phase=append_phase, record_controller=record_controller)  # fmt: skip
+
+
+def _controller(env: gym.Env, controller: str, kwargs: dict[str, Any]) -> Any:
+    """The steered controller by name: ``"hand-coded"`` (:class:`CommandedGait`) or ``"balanced"`` (BalancedGait)."""
+    if controller == "hand-coded":
+        return CommandedGait(env, **kwargs)
+    if controller == "balanced":
+        return BalancedGait(env, **kwargs)
+    raise ValueError(f"controller must be 'balanced' or 'hand-coded', got {controller!r}")

@@ -11,7 +11,8 @@ import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
 from baselines._joint_space import JointSpace
-from baselines._observations import observation_batch
+from baselines._observations import FixedPolicy
+from baselines._settings import check_number
 from humanoid_walk_env.gait_pattern import GaitPattern
 
 
@@ -47,7 +48,7 @@ _FEEDBACK_OBS = ("head_forward", "head_lateral", "torso_vx", "torso_vy", "torso_
 _SIDES = (("right", 0.0, 1.0), ("left", 0.5, -1.0))
 
 
-class HandCodedGait:
+class HandCodedGait(FixedPolicy):
     """A cycle counter drives the sagittal hips, knees and ankles through :class:`GaitPattern`, open
     loop (the left leg half a cycle behind), or with balance feedback.
 
@@ -69,6 +70,8 @@ class HandCodedGait:
     :param gains: the feedback's gains
     """
 
+    _state_dtype = np.int64
+
     def __init__(
         self,
         env: gym.Env | VecEnv,
@@ -80,8 +83,7 @@ class HandCodedGait:
         self.joints = JointSpace.of(env)
         if cycle_steps is None:
             cycle_steps = round(1.0 / self.joints.dt)
-        if isinstance(cycle_steps, bool) or not isinstance(cycle_steps, (int, np.integer)) or cycle_steps < 2:
-            raise ValueError(f"cycle_steps must be an integer >= 2 control steps, got {cycle_steps!r}")
+        check_number(cycle_steps, "cycle_steps (control steps)", low=2, integer=True)
         self.cycle_steps = int(cycle_steps)
         self.pattern = pattern if pattern is not None else GaitPattern()
         self._gait = self.pattern.bind(self.joints.joint_names, self.joints.joint_lower, self.joints.joint_upper)
@@ -124,52 +126,34 @@ class HandCodedGait:
         return self.targets_at(phase + 1.0 / self.cycle_steps) - self.targets_at(phase)
 
     # ---------------------------------------------------------------- SB3 policy interface
-    def predict(
-        self,
-        observation: np.ndarray | dict[str, np.ndarray],
-        state: tuple[np.ndarray, ...] | np.ndarray | None = None,
-        episode_start: np.ndarray | None = None,
-        deterministic: bool = True,
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """The next action for one observation ``(obs_dim,)`` or a batch ``(n_envs, obs_dim)``.
+    # ``predict`` (FixedPolicy): the state is each env's cycle counter; without one, the gait's own counter,
+    # advanced by every call without state (0 at the first, and after ``reset()``).
+    def _kept_state(self, n: int, episode_start: np.ndarray | None) -> np.ndarray | None:
+        # SB3's stateful convention hands the counter back in ``state``; a plain loop does not, and a counter
+        # stuck at 0 would hold the first key frame and stand still.
+        fresh = self._own_counter is None or self._own_counter.shape != (n,)
+        # Warn at the second stateless call: the first may open a stateful loop (state handed back later).
+        if episode_start is None and not fresh and not self._warned_stateless:
+            warnings.warn(
+                "HandCodedGait.predict() got no state: it advances its own cycle counter, one control "
+                "step per call; call gait.reset() when the episode restarts, or pass the returned state "
+                "back with episode_start (as SB3's evaluate_policy does) to run several envs exactly",
+                stacklevel=3,
+            )
+            self._warned_stateless = True
+        return None if fresh else self._own_counter
 
-        :param observation: the env's observation(s)
-        :param state: the cycle counters the previous call returned; None: the gait's own counter,
-            advanced by every call without state (0 at the first, and after ``reset()``)
-        :param episode_start: per env, True where an episode begins (its counter restarts)
-        :param deterministic: unused (the gait is deterministic)
-        :return: normalised actions (same batch shape as ``observation``) and the next counters
-        """
-        batch, single = observation_batch(observation, self._n_obs)
+    def _keep(self, new_states: np.ndarray, episode_start: np.ndarray | None) -> None:
+        self._own_counter = new_states.copy()
+
+    def _act_batch(self, batch: np.ndarray, counter: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         n = batch.shape[0]
-        own = state is None
-        if own:
-            # SB3's stateful convention hands the counter back in ``state``; a plain loop does not,
-            # and a counter stuck at 0 would hold the first key frame and stand still.
-            fresh = self._own_counter is None or self._own_counter.shape != (n,)
-            # Warn at the second stateless call: the first may open a stateful loop (state handed back later).
-            if episode_start is None and not fresh and not self._warned_stateless:
-                warnings.warn(
-                    "HandCodedGait.predict() got no state: it advances its own cycle counter, one control "
-                    "step per call; call gait.reset() when the episode restarts, or pass the returned state "
-                    "back with episode_start (as SB3's evaluate_policy does) to run several envs exactly",
-                    stacklevel=2,
-                )
-                self._warned_stateless = True
-            counter = np.zeros(n, dtype=np.int64) if fresh else self._own_counter.copy()
-        else:
-            counter = np.array(state, dtype=np.int64).reshape(n)
-        if episode_start is not None:
-            counter[np.asarray(episode_start, dtype=bool).reshape(n)] = 0
         phase = (counter % self.cycle_steps) / self.cycle_steps
         # One env (the common case) takes the pattern's scalar path, twice as fast as the batch one.
         targets = self.targets_at(float(phase[0]))[None] if n == 1 else self.targets_at(phase)
         if self.balance_feedback:
             targets = targets + self.feedback(batch, phase)
-        actions = self.joints.to_action(targets)
-        if own:
-            self._own_counter = counter + 1
-        return (actions[0] if single else actions), counter + 1
+        return self.joints.to_action(targets), counter + 1
 
     # ---------------------------------------------------------------- balance feedback
     def feedback(self, observations: np.ndarray, phase: np.ndarray) -> np.ndarray:

@@ -1,5 +1,5 @@
 """Push recovery for :class:`~baselines.balanced_gait.BalancedGait`: capture-point stepping that acts only when
-the body's velocity leaves the unperturbed walk's envelope (issue 19, item 4; docs/balanced_gait.md).
+the body's velocity leaves the unperturbed walk's envelope (docs/balanced_gait.md).
 
 The linear inverted pendulum's capture point lies ``v / omega`` ahead of the centre of mass, with
 ``omega = sqrt(g / com_height)``: a foot set down there stops the body. Inside the envelope nothing here acts
@@ -24,12 +24,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
-from baselines._settings import settings_of
-
-GRAVITY = 9.81
+from baselines._settings import check_fields, settings_of
+from humanoid_walk_env.walk_env import GRAVITY
 
 
 @dataclass(frozen=True)
@@ -106,29 +105,17 @@ class PushRecovery:
     forward_nominal: float = 0.73
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if f.name == "quick_touchdown":
-                if not isinstance(value, bool):
-                    raise ValueError(f"PushRecovery.{f.name} must be True or False, got {value!r}")
-                continue
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value):
-                raise ValueError(f"PushRecovery.{f.name} must be a number, got {value!r}")
-            if f.name not in ("forward_above", "backward_above", "lateral_above") and not math.isfinite(value):
-                raise ValueError(f"PushRecovery.{f.name} must be finite, got {value!r}")
+        ranges: dict[str, tuple] = {"torso_gain": (1.0, None)}
         for name in ("forward_above", "backward_above", "lateral_above", "com_height", "hip_height", "max_angle",
-                     "max_reach", "lateral_nominal", "forward_nominal"):
-            if getattr(self, name) <= 0:
-                raise ValueError(f"PushRecovery.{name} must be > 0, got {getattr(self, name)!r}")
-        for name in ("placement_gain", "placement_gain_lateral", "lean_back", "max_lean_back",
-                     "touchdown_after"):
-            if getattr(self, name) < 0:
-                raise ValueError(f"PushRecovery.{name} must be >= 0, got {getattr(self, name)!r}")
+                     "max_reach", "lateral_nominal", "forward_nominal"):  # fmt: skip
+            ranges[name] = (0.0, None, True)
+        for name in ("placement_gain", "placement_gain_lateral", "lean_back", "max_lean_back", "touchdown_after"):
+            ranges[name] = (0.0, None)
+        check_fields(self, ranges, flags=("quick_touchdown",),
+                     infinite=("forward_above", "backward_above", "lateral_above"))  # fmt: skip
         if self.lateral_nominal > self.lateral_above or self.forward_nominal > self.forward_above:
             raise ValueError("PushRecovery.lateral_nominal and forward_nominal must be at most lateral_above and "
                              "forward_above")
-        if self.torso_gain < 1.0:
-            raise ValueError(f"PushRecovery.torso_gain must be >= 1, got {self.torso_gain!r}")
 
     @property
     def omega(self) -> float:

@@ -11,6 +11,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from baselines.balanced_gait import BalancedGait
 from humanoid_walk_env.wrappers import ResidualActions, WalkingReward
 
 
@@ -34,8 +35,6 @@ def wrap_residual(
         defaults; ``False`` keeps the env's own reward
     :param controller_kwargs: passed to ``BalancedGait`` (e.g. ``target_speed``)
     """
-    from baselines.balanced_gait import BalancedGait
-
     if reward is not None and reward is not False and not isinstance(reward, Mapping):
         raise ValueError(f"reward must be a mapping of WalkingReward's arguments, None or False, got {reward!r}")
     controller = BalancedGait(env, **dict(controller_kwargs or {}))

@@ -65,7 +65,7 @@ class ResidualScaleSchedule(BaseCallback):
         return self.start + (self.end - self.start) * progress
 
     def _on_training_start(self) -> None:
-        total = int(self.model._total_timesteps)
+        total = int(self.locals["total_timesteps"])  # learn's, after SB3 added the steps already taken
         self._first = int(self.model.num_timesteps)
         self._span = max(1, math.ceil((total - self._first) * self.fraction))
         self._next_update = self._first

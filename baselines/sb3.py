@@ -159,16 +159,9 @@ def build_model(
     if env is None:
         env = make_env(env_id, hyperparams, seed=seed)
     kwargs = {key: value for key, value in hyperparams.items() if key not in RUN_KEYS}
+    policy, common = hyperparams.get("policy", "MlpPolicy"), {"seed": seed, "verbose": verbose, "device": "cpu"}
     try:
-        return ALGOS[algo](
-            hyperparams.get("policy", "MlpPolicy"),
-            env,
-            seed=seed,
-            tensorboard_log=tensorboard_log,
-            verbose=verbose,
-            device="cpu",
-            **kwargs,
-        )
+        return ALGOS[algo](policy, env, tensorboard_log=tensorboard_log, **common, **kwargs)
     except TypeError as error:
         raise ValueError(f"overrides: {algo} rejects the hyperparameters {kwargs}: {error}") from error
 

@@ -16,7 +16,8 @@ import gymnasium as gym
 
 import humanoid_walk_env  # noqa: F401  (registers the ids)
 from baselines import ground_sensing
-from baselines.balanced_gait import _CORE, BalancedGait
+from baselines.balanced_gait import BalancedGait
+from baselines.gait_state import GAIT_ROWS
 from humanoid_walk_cli.robustness.protocol import FULL, push_trials, with_overrides
 from humanoid_walk_cli.robustness.runner import run_episode
 
@@ -29,7 +30,7 @@ class _Watch:
 
     def predict(self, obs, state=None, episode_start=None, deterministic=True):
         action, state = self.gait.predict(obs, state, episode_start=episode_start)
-        self.fired = self.fired or bool(state[0, _CORE + ground_sensing.FIRES] > 0)
+        self.fired = self.fired or bool(state[0, GAIT_ROWS + ground_sensing.FIRES] > 0)
         return action, state
 
 

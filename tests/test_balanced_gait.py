@@ -126,3 +126,49 @@ def test_one_controller_serves_both_grounds_told_or_sensing():
     assert BalancedGaitGains.for_friction(0.1) is SLIPPERY_GAINS  # the helper for a user who knows the ground
     with pytest.warns(UserWarning, match="servo gains"):
         BalancedGait(gym.make("HumanoidWalk-v1", control="pd"))  # the env's default servos, not the tuned ones
+
+
+class _Untouched(BalancedGait):
+    """A BalancedGait whose settings may not change once built: ``predict`` must pass them, not swap them."""
+
+    def __setattr__(self, name, value):
+        if getattr(self, "_built", False) and name != "_own_state":
+            raise AssertionError(f"predict wrote BalancedGait.{name}")
+        super().__setattr__(name, value)
+
+
+def _episode_actions(gait, env, seed: int, steps: int) -> list[np.ndarray]:
+    obs, _ = env.reset(seed=seed)
+    state, start, out = None, np.array([True]), []
+    for _ in range(steps):
+        action, state = gait.predict(obs, state, episode_start=start)
+        start = np.array([False])
+        out.append(action)
+        obs, *_ = env.step(action)
+    return out
+
+
+def test_one_controller_serves_two_envs_at_once_and_never_swaps_its_settings():
+    """One env slips on ice from the start (the law takes the slip settings and a slower speed), the other walks
+    on the nominal ground: stepped interleaved through one controller, each gets the actions it gets alone, and
+    ``predict`` writes none of the controller's attributes (the settings of the moment are passed, not swapped)."""
+    kwargs = BalancedGait.env_kwargs()
+    ice = gym.make("HumanoidWalk-v1", **kwargs, friction_schedule=[[0.0, 0.1]])
+    grip = gym.make("HumanoidWalk-v1", **kwargs)
+    alone = {"ice": _episode_actions(BalancedGait(ice), ice, 0, 90),
+             "grip": _episode_actions(BalancedGait(grip), grip, 0, 90)}  # fmt: skip
+    gait = _Untouched(ice)
+    gait._built = True
+    obs = {"ice": ice.reset(seed=0)[0], "grip": grip.reset(seed=0)[0]}
+    state = {"ice": None, "grip": None}
+    together = {"ice": [], "grip": []}
+    for i in range(90):
+        for name, env in (("ice", ice), ("grip", grip)):
+            action, state[name] = gait.predict(obs[name], state[name], episode_start=np.array([i == 0]))
+            together[name].append(action)
+            obs[name] = env.step(action)[0]
+    assert state["ice"][0, 5] == 1.0 and state["grip"][0, 5] == 0.0  # the law's mode: one slipped, one did not
+    for name in alone:
+        np.testing.assert_array_equal(np.array(together[name]), np.array(alone[name]))
+    ice.close()
+    grip.close()

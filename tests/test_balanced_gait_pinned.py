@@ -40,13 +40,13 @@ def test_default_actions_over_300_control_steps_are_pinned():
 
 
 def test_its_forward_kinematics_come_from_the_body_and_match_pybullet():
-    from baselines.balanced_gait import _ankle_from_com, _rotation
+    from baselines.kinematics import rotation
 
     env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs()).unwrapped
     gait = BalancedGait(env)
     # The chain the controller was tuned with, now read from the asset.
-    assert gait._chain.hip[0].tolist() == [0.0, -0.1, -0.27] and gait._chain.knee[1].tolist() == [0.0, -0.01, -0.383]
-    assert gait._chain.ankle.tolist() == [0.0, 0.0, -0.33] and gait._chain.torso_com.tolist() == [-0.0025, 0.0, 0.0347]
+    assert gait.chain.hip[0].tolist() == [0.0, -0.1, -0.27] and gait.chain.knee[1].tolist() == [0.0, -0.01, -0.383]
+    assert gait.chain.ankle.tolist() == [0.0, 0.0, -0.33] and gait.chain.torso_com.tolist() == [-0.0025, 0.0, 0.0347]
     obs, _ = env.reset(seed=3)
     for _ in range(90):  # mid-walk: bent joints, a tilted torso
         obs, *_ = env.step(gait.predict(obs)[0])
@@ -56,7 +56,7 @@ def test_its_forward_kinematics_come_from_the_body_and_match_pybullet():
     roll, pitch, yaw = c.getEulerFromQuaternion(orn)
     q = dict(zip(env.joint_names, env.body.read().joint_positions))
     for side, name in enumerate(("right", "left")):
-        ankle = np.asarray(com) + _ankle_from_com(gait._chain, _rotation(roll, pitch, yaw), q, side)
+        ankle = np.asarray(com) + gait.chain.ankle_from_com(rotation(roll, pitch, yaw), q, side)
         joint = env.body.joint_ids[env.joint_names.index(f"{name}_ankle_y")]
         truth = np.asarray(c.getLinkState(b, joint, computeForwardKinematics=True)[4])
         # Within 1 cm: the chain leaves out the asset's waist and pelvis rotations (0.004 rad each, 7 mm here).

@@ -13,7 +13,8 @@ import pytest
 import humanoid_walk_env  # noqa: F401  (registers the ids)
 from baselines import BalancedGait, BalancedGaitGains
 from baselines import ground_sensing as gs
-from baselines.balanced_gait import _CORE, ICE_GAINS, SLIPPERY_GAINS, STATE_SIZE
+from baselines.balanced_gait import ICE_GAINS, SLIPPERY_GAINS, STATE_SIZE
+from baselines.gait_state import GAIT_ROWS
 
 HIDDEN = ("ground_friction", "foot_friction")
 
@@ -52,7 +53,7 @@ def test_it_builds_and_acts_where_the_friction_cannot_be_read():
     assert state.shape == (1, STATE_SIZE) and len(actions) == 12
     # Told gains act the same behind the wrapper (gains given: no law, the law's rows stay zero).
     told_state, _ = _run({}, 0.2, gains=SLIPPERY_GAINS)
-    assert not told_state[0, _CORE:].any()
+    assert not told_state[0, GAIT_ROWS:].any()
 
 
 def test_its_source_reads_no_friction_of_the_simulator():
@@ -66,21 +67,21 @@ def test_its_source_reads_no_friction_of_the_simulator():
 
 def test_the_law_fires_in_the_first_step_on_ice_and_not_on_the_nominal_ground():
     slip_state, _ = _run({"friction_schedule": [[0.0, 0.1]]}, 1.0)
-    rows = slip_state[0, _CORE:]
+    rows = slip_state[0, GAIT_ROWS:]
     assert rows[gs.MODE] == 1.0 and rows[gs.FIRES] == 1.0
     assert slip_state[0, 0] < 0.5  # it restarted the gait from standing (the first step ends about 0.58 s in)
     grip_state, grip_actions = _run({}, 1.0)
-    assert not grip_state[0, _CORE:].any()
+    assert not grip_state[0, GAIT_ROWS:].any()
     _, told_actions = _run({}, 1.0, gains=BalancedGaitGains())
     assert np.array_equal(np.array(grip_actions), np.array(told_actions))  # never fired: the default actions
 
 
 def test_a_slide_in_mid_walk_takes_the_ice_settings_without_a_restart():
     state, _ = _run({"friction_schedule": [[2.5, 0.1]]}, 3.0)  # ice from 2.5 s, walking at about 1 m/s
-    rows = state[0, _CORE:]
+    rows = state[0, GAIT_ROWS:]
     assert rows[gs.MODE] == 2.0 and rows[gs.FIRES] == 1.0 and 0.0 < rows[gs.SINCE] < 0.5
     assert state[0, 0] == pytest.approx(3.0)  # no restart: the gait's clock runs on
-    assert gs.gains_of(BalancedGait(gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())), 2.0) is ICE_GAINS
+    assert BalancedGait(gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())).gains_for(2.0) is ICE_GAINS
 
 
 @pytest.mark.parametrize(
