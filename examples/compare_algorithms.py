@@ -39,7 +39,7 @@ def model_kwargs(file_name: str, env_id: str) -> dict:
 
 
 def postures(env: gym.Env) -> gym.Env:
-    return PostureActions(env, decision_interval=5)  # findings.md: what let tabular Q-learning walk
+    return PostureActions(env, decision_interval=5)  # a decision every 5 steps: what let tabular Q-learning walk
 
 
 def tree_q(env: gym.Env, env_id: str, seed: int) -> PartitionTreeQ:

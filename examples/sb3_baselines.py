@@ -19,7 +19,7 @@ import humanoid_walk_env
 from baselines import sb3
 from humanoid_walk_sb3 import WalkingMetricsCallback, run_policy
 
-WINDOW_STEPS = 2000  # control steps per velocity window, as in findings.md
+WINDOW_STEPS = 2000  # control steps per velocity window (the prototype's tabular runs used 2,000 too)
 
 
 def main() -> None:

@@ -1,5 +1,5 @@
 """The agent registry: each algo name -> its hyperparameter file, its default action wrapper, and how to
-build, save and load it. The paper's lesson (findings.md) sets the defaults: the discrete learners decide
+build, save and load it. The paper's lesson (and the prototype's) sets the defaults: the discrete learners decide
 every 5 control steps over rate-limited postures; PPO acts on the continuous joint targets."""
 
 from __future__ import annotations
@@ -102,9 +102,14 @@ class AlgoSpec:
         """
         if self.algo_class is None:
             raise UsageError(f"--algo: {self.name} has no saved model to load")
+        from humanoid_walk_sb3.model_files import ModelFileError, load_model
+
         module_name, _, class_name = self.algo_class.rpartition(".")
         cls = getattr(importlib.import_module(module_name), class_name)
-        return cls.load(path, env=venv, device="cpu", **dict(self.load_kwargs))
+        try:
+            return load_model(cls, path, env=venv, device="cpu", **dict(self.load_kwargs))
+        except ModelFileError as error:
+            raise UsageError(str(error)) from error  # one line, exit code 2
 
 
 def _random(venv: VecEnv, settings: RunSettings, seed: int | None, tb: str | None) -> Agent:

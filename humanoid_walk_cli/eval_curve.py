@@ -15,6 +15,8 @@ from typing import Any
 
 from stable_baselines3.common.callbacks import BaseCallback
 
+from humanoid_walk_sb3.model_files import atomic_save
+
 EVALUATIONS_FILE = "evaluations.csv"
 FIELDS = ("agent_steps", "control_steps", "mean_distance", "mean_episode_length", "episodes", "falls", "velocity")
 #: Control steps of one full episode (the envs' time limit).
@@ -97,9 +99,9 @@ class GreedyEvalCallback(BaseCallback):
         self.logger.record("eval/falls", summary.falls)
         if summary.falls == 0 and summary.mean_distance > self.best:
             self.best = summary.mean_distance
-            self.model.save(str(self.run_dir / "best_model.zip"))
+            atomic_save(self.model, self.run_dir / "best_model.zip")  # never half a best model
             if train_norm is not None:
-                train_norm.save(str(self.run_dir / BEST_VECNORMALIZE_FILE))
+                atomic_save(train_norm, self.run_dir / BEST_VECNORMALIZE_FILE)
 
 
 def read_evaluations(path: pathlib.Path) -> dict[str, list[float]]:

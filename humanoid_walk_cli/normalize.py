@@ -105,9 +105,14 @@ def load_for_eval(venv: VecEnv, path: pathlib.Path | str) -> VecNormalize:
     """
     from stable_baselines3.common.vec_env import VecNormalize
 
+    from humanoid_walk_sb3.model_files import ModelFileError, load_model
+
     if not pathlib.Path(path).exists():
         raise UsageError(f"-f/--folder: the run was trained with normalize but has no statistics {path}")
-    normalizer = VecNormalize.load(str(path), venv)
+    try:
+        normalizer = load_model(VecNormalize, path, venv=venv)
+    except ModelFileError as error:
+        raise UsageError(str(error)) from error
     normalizer.training = False
     normalizer.norm_reward = False
     return normalizer

@@ -27,6 +27,7 @@ from humanoid_walk_cli.records import (
     write_intervals,
     write_summary,
 )
+from humanoid_walk_sb3.model_files import atomic_save
 
 if TYPE_CHECKING:
     from stable_baselines3.common.vec_env import VecEnv
@@ -353,10 +354,10 @@ def execute(
                 interrupted = True
             metrics = callback.metrics
             model_path = str(run.run_dir / f"{config.env_id}.zip")
-            agent.save(model_path)  # type: ignore[attr-defined]
+            atomic_save(agent, model_path)  # a save cut short keeps the last model whole
             if run.settings.normalize is not None:
                 # The running statistics the policy was trained on, where rl-zoo3 keeps them.
-                venv.save(str(stats_path(run.run_dir, config.env_id)))
+                atomic_save(venv, stats_path(run.run_dir, config.env_id))
         else:
             per_env = max(1, math.ceil(agent_steps * interval / n_envs))
             log_dir = None if tb_root is None else _tb_run_dir(tb_root, tb_name)

@@ -16,6 +16,7 @@ from humanoid_walk_env.actuators import CONTROL_MODES
 from humanoid_walk_env.arenas import Arena
 from humanoid_walk_env.body import MODELS
 from humanoid_walk_env.checks import check_int, check_number
+from humanoid_walk_env.suggest import did_you_mean
 from humanoid_walk_env.tasks import TASKS
 
 RENDER_MODES = ("human", "rgb_array")
@@ -65,8 +66,8 @@ def split_flat(flat: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
     for name, value in flat.items():
         if name not in FLAT_KEYWORDS:
             raise ValueError(
-                f"HumanoidWalkEnv got an unknown argument {name!r}; it takes {', '.join(GROUPED_ARGUMENTS)} "
-                f"and the flat keywords {', '.join(FLAT_KEYWORDS)}"
+                f"HumanoidWalkEnv got an unknown argument {name!r}{did_you_mean(name, ARGUMENT_NAMES)} (it takes "
+                f"{', '.join(GROUPED_ARGUMENTS)} and the flat keywords {', '.join(FLAT_KEYWORDS)})"
             )
         group, key = FLAT_KEYWORDS[name]
         groups.setdefault(group, {})[key] = value

@@ -3,7 +3,7 @@
 The paper's tree agent was "constrained to not fall down". This aid reproduces that constraint
 so that learning to step can be studied apart from learning to balance. It is a torque, not a
 constraint: a fixed constraint strong enough to hold the torso up also blocked forward motion in
-the prototype (shared/design/findings.md), while this torque leaves translation free, and a
+the prototype that preceded the project, while this torque leaves translation free, and a
 100 N forward push moves an aided body standing still only about 0.13 m in 3 s: it has to step.
 
 The aid is scaffolding to measure and remove, so it also keeps account of what it did: the mean

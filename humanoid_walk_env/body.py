@@ -24,7 +24,7 @@ MODELS: dict[str, str] = {
 }
 
 # PyBullet's MJCF import drops the motor gears, so torque limits (N*m) are set here, by the
-# joint name's suffix. These let the prototype's gait walk (shared/design/findings.md).
+# joint name's suffix. These let the prototype's gait walk (the prototype that preceded the project).
 _TORQUE_LIMITS: tuple[tuple[str, float], ...] = (
     ("hip_y", 300.0),
     ("knee", 250.0),

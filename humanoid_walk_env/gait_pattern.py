@@ -3,7 +3,7 @@ source of PostureActions' default key postures.
 
 It is a reference trajectory, not an agent, so it lives beside the env; ``baselines.HandCodedGait``
 drives it with a cycle counter. The formulas are the ones the prototype measured walking (22 m in
-1,000 steps with the balance aid, docs in /work/shared/design/findings.md), phi = 2 pi phase:
+1,000 steps with the balance aid, measured in the prototype that preceded the project), phi = 2 pi phase:
 
 - hip_y = hip_offset + hip_amplitude * sin(phi)            (negative hip_y swings the foot forward)
 - knee = knee_offset - knee_amplitude * max(0, -cos(phi))  (the knee bends while the leg swings)

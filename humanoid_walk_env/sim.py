@@ -9,6 +9,7 @@ import pybullet_data
 from pybullet_utils.bullet_client import BulletClient
 
 from humanoid_walk_env.c_output import filtered_c_output
+from humanoid_walk_env.display import check_gui_display
 
 
 class Simulation:
@@ -27,12 +28,16 @@ class Simulation:
     :param frame_skip: physics steps per control step.
     :param manual_substeps: one physics step per ``stepSimulation`` call.
     :param gui: open PyBullet's GUI (needs a display) instead of the headless DIRECT mode.
+    :raises display.NoDisplayError: ``gui`` where no display can be opened (PyBullet's own failure there ends
+        the process with nothing printed)
     """
 
     def __init__(self, physics_hz: float, frame_skip: int, manual_substeps: bool = False, gui: bool = False) -> None:
         self.physics_hz = float(physics_hz)
         self.frame_skip = int(frame_skip)
         self.manual_substeps = bool(manual_substeps)
+        if gui:
+            check_gui_display()
         with filtered_c_output():  # connect echoes ``argv[0]=`` from C on every client
             self.client: BulletClient | None = BulletClient(pybullet.GUI if gui else pybullet.DIRECT)
         self.client.setAdditionalSearchPath(pybullet_data.getDataPath())

@@ -24,6 +24,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from humanoid_walk_env.checks import check_fraction, check_int, check_number
+from humanoid_walk_sb3.model_files import atomic_save
 
 #: The attribute of the model that holds the curriculum's state (saved with the model).
 STATE_ATTRIBUTE = "assist_curriculum_state"
@@ -257,7 +258,7 @@ class AssistCurriculum(BaseCallback):
         folder = pathlib.Path(self.save_path)
         folder.mkdir(parents=True, exist_ok=True)
         self._save_state()
-        self.model.save(str(folder / f"assist_kp_{self.kp:.0f}.zip"))
+        atomic_save(self.model, folder / f"assist_kp_{self.kp:.0f}.zip")
 
     def _change(self, kp: float, stage: int, why: str) -> None:
         s = self.state

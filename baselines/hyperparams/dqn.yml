@@ -1,5 +1,5 @@
 # DQN defaults in rl-baselines3-zoo's format (one entry per env id), read by baselines.sb3 and the CLI.
-# The action set is the one the prototype found learnable (findings.md): 5 rate-limited postures
+# The action set is the one the prototype before the project found learnable: 5 rate-limited postures
 # (the gait's key frames and neutral), one decision every 5 control steps, with the balance aid.
 # n_timesteps counts decisions: 20,000 x 5 = 100,000 control steps, the prototype's budget.
 HumanoidWalk-v0: &humanoid

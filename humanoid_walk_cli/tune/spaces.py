@@ -2,8 +2,8 @@
 keyword arguments of the algorithm, in the form the package's YAML files hold (lists, not tuples), so
 the best trial can be written straight into a hyperparameter file.
 
-The ranges start from what findings.md measured (alpha 0.1, gamma 0.8-0.9, n 3-4, epsilon 0.3 -> 0.02,
-one decision every 5 control steps) and from rl-baselines3-zoo's samplers for DQN and PPO."""
+The ranges start from what the prototype before the project measured (alpha 0.1, gamma 0.8-0.9, n 3-4,
+epsilon 0.3 -> 0.02, one decision every 5 control steps) and from rl-baselines3-zoo's samplers for DQN and PPO."""
 
 from __future__ import annotations
 

@@ -21,7 +21,7 @@ class PostureActions(TargetStepper, gym.utils.RecordConstructorArgs):
 
     The prototype found both halves essential for tabular Q-learning: targets that jump straight to the
     posture make the body hop backwards, and deciding at every 60 Hz control step learns 5x slower than
-    deciding every 5-10 steps (docs: /work/shared/design/findings.md).
+    deciding every 5-10 steps (measured in the prototype that preceded the project).
 
     :param env: a HumanoidWalkEnv (possibly wrapped) in position control
     :param postures: K postures, each a mapping joint name -> radians (joints left out stay at 0 rad,

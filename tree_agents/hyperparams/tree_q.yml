@@ -9,7 +9,7 @@
 #   every 5 control steps) and the balance aid the paper's agent had (kp 1500 N m). Without the aid
 #   nothing walks (docs/tree_agent.md).
 # - gamma 0.9: the walking reward is dense (forward velocity every control step) and a decision lasts
-#   5 control steps; 0.9 is the prototype's measured choice (findings.md).
+#   5 control steps; 0.9 is the prototype's measured choice.
 # - exploration from 0.3 (not 1.0) down to 0.02 over half the run: at epsilon 1 the posture sequence is
 #   noise and the walker stands still, so early data says nothing of walking; measured in the prototype.
 # - max_leaves 200: 48 observation dimensions; 200 states bound the memory (200 x 5 actions x 40
