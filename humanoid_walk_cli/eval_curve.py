@@ -67,17 +67,14 @@ class GreedyEvalCallback(BaseCallback):
         return True
 
     def _evaluate(self) -> None:
-        from stable_baselines3.common.vec_env import VecNormalize
-
-        from humanoid_walk_cli.normalize import BEST_VECNORMALIZE_FILE
+        from humanoid_walk_cli.normalize import BEST_VECNORMALIZE_FILE, frozen_copy
         from humanoid_walk_sb3 import run_policy
 
         venv = self.make_venv()
         train_norm = self.model.get_vec_normalize_env()
         if train_norm is not None:
-            # The statistics as they stand now, frozen for the evaluation (SB3's sync_envs_normalization).
-            venv = VecNormalize(venv, training=False, norm_obs=train_norm.norm_obs, norm_reward=False)
-            venv.obs_rms = train_norm.obs_rms.copy()
+            # Training's normalisation as it stands now (settings and statistics), frozen for the evaluation.
+            venv = frozen_copy(venv, train_norm)
         try:
             metrics = run_policy(self.model, venv, self.episodes * EPISODE_STEPS, None, 1e9, True, self.seed)
         finally:

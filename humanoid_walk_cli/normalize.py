@@ -7,6 +7,7 @@ as saved. A learner trained on normalised observations and played without them a
 
 from __future__ import annotations
 
+import copy
 import math
 import pathlib
 from collections.abc import Mapping
@@ -93,6 +94,33 @@ def wrap_for_training(venv: VecEnv, kwargs: Mapping[str, Any]) -> VecNormalize:
     from stable_baselines3.common.vec_env import VecNormalize
 
     return VecNormalize(venv, **dict(kwargs))
+
+
+def frozen_copy(venv: VecEnv, trained: VecNormalize) -> VecNormalize:
+    """``venv`` normalised exactly as training normalises now, frozen: the training ``VecNormalize``'s settings
+    (``norm_obs``, ``norm_obs_keys``, ``clip_obs``, ``epsilon``, ``gamma``) and a copy of its statistics, with
+    ``training=False`` and ``norm_reward=False`` (SB3's ``sync_envs_normalization`` copies only the statistics:
+    an evaluation built with VecNormalize's defaults would clip at 10 and add 1e-8 whatever the YAML set).
+
+    :param venv: the evaluation VecEnv
+    :param trained: the training VecNormalize
+    """
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    frozen = VecNormalize(
+        venv,
+        training=False,
+        norm_obs=trained.norm_obs,
+        norm_reward=False,
+        clip_obs=trained.clip_obs,
+        clip_reward=trained.clip_reward,
+        gamma=trained.gamma,
+        epsilon=trained.epsilon,
+        norm_obs_keys=trained.norm_obs_keys,
+    )
+    frozen.obs_rms = copy.deepcopy(trained.obs_rms)
+    frozen.ret_rms = copy.deepcopy(trained.ret_rms)
+    return frozen
 
 
 def load_for_eval(venv: VecEnv, path: pathlib.Path | str) -> VecNormalize:

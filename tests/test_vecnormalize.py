@@ -11,7 +11,7 @@ import shutil
 import numpy as np
 import pytest
 import yaml
-from stable_baselines3.common.vec_env import VecNormalize
+from stable_baselines3.common.vec_env import VecEnvWrapper, VecNormalize
 
 from humanoid_walk_cli.algos import get_algo
 from humanoid_walk_cli.compare.shipped import ShippedPlay, play_shipped
@@ -41,6 +41,25 @@ def trained(tmp_path_factory: pytest.TempPathFactory) -> pathlib.Path:
     summary = execute(run)
     assert summary.evaluation is not None and not summary.interrupted
     return folder
+
+
+def _played_by_hand(folder: pathlib.Path, algo: str, seed: int, stats: str | None, best: bool = False):
+    """One greedy episode of the run, played here: through ``stats`` (a file in the run folder, frozen) or, with
+    None, on the raw observations."""
+    from humanoid_walk_cli.enjoy import _episode
+    from humanoid_walk_cli.normalize import NormalizedObservations
+
+    run_dir = find_run(str(folder), algo, ENV_ID)
+    config = read_config(run_dir, ENV_ID)
+    env = make_env(ENV_ID, config["env_kwargs"], config["env_wrapper"])
+    if stats is not None:
+        env = NormalizedObservations(env, run_dir / stats)
+    try:
+        agent = load_agent(get_algo(algo), run_dir, ENV_ID, config, env, best)
+        result = _episode(agent, env, True, seed)
+    finally:
+        env.close()
+    return result.distance, result.length, result.fell
 
 
 def _saved(folder: pathlib.Path) -> VecNormalize:
@@ -86,7 +105,10 @@ def test_enjoy_plays_with_the_saved_statistics_frozen(trained: pathlib.Path) -> 
     finally:
         env.close()
     (result,) = watch(str(trained), "ppo", ENV_ID, seed=5)
-    assert result.length > 0
+    # enjoy's episode is the one played with the saved statistics, and not the one on raw observations.
+    played = (result.distance, result.length, result.fell)
+    assert played == _played_by_hand(trained, "ppo", 5, f"{ENV_ID}/vecnormalize.pkl")
+    assert played != _played_by_hand(trained, "ppo", 5, None)
 
 
 def test_enjoy_refuses_a_normalised_run_without_its_statistics(trained: pathlib.Path, tmp_path: pathlib.Path) -> None:
@@ -178,7 +200,8 @@ def test_sac_trains_saves_and_plays_with_its_statistics(tmp_path: pathlib.Path) 
     config = yaml.safe_load((run.run_dir / ENV_ID / "config.yml").read_text())
     assert config["algo"] == "sac" and config["buffer_size"] == 1000
     (result,) = watch(str(tmp_path), "sac", ENV_ID, seed=1)
-    assert result.length > 0
+    by_hand = _played_by_hand(tmp_path, "sac", 1, f"{ENV_ID}/vecnormalize.pkl")
+    assert (result.distance, result.length, result.fell) == by_hand  # enjoy plays with the saved statistics
 
 
 def test_greedy_evaluations_while_training_give_a_curve_and_keep_the_best(tmp_path: pathlib.Path) -> None:
@@ -195,6 +218,75 @@ def test_greedy_evaluations_while_training_give_a_curve_and_keep_the_best(tmp_pa
     assert 0.0 in curve["falls"]  # a full episode (BalancedGait's walk, barely changed) keeps its model ...
     assert (run.run_dir / "best_model.zip").exists() and (run.run_dir / "best_vecnormalize.pkl").exists()
     (result,) = watch(str(tmp_path), "ppo", ENV_ID, seed=4, load_best=True)
-    assert result.length > 0
+    # --load-best plays best_model.zip through best_vecnormalize.pkl, the statistics it was kept with.
+    best = _played_by_hand(tmp_path, "ppo", 4, "best_vecnormalize.pkl", best=True)
+    assert (result.distance, result.length, result.fell) == best and result.distance > 10.0
     with pytest.raises(ValueError, match="--eval-freq"):
         prepare(TrainConfig("ppo", ENV_ID, yaml_entry=ENTRY, eval_freq=-1))
+
+
+class _RawObservations(VecEnvWrapper):
+    """Keeps every observation the env gives, before any normalisation above it."""
+
+    def __init__(self, venv) -> None:
+        super().__init__(venv)
+        self.seen: list[np.ndarray] = []
+
+    def reset(self):
+        obs = self.venv.reset()
+        self.seen.append(obs.copy())
+        return obs
+
+    def step_wait(self):
+        obs, rewards, dones, infos = self.venv.step_wait()
+        self.seen.append(obs.copy())
+        return obs, rewards, dones, infos
+
+
+def test_evaluations_while_training_normalise_with_trainings_settings_and_statistics(tmp_path: pathlib.Path) -> None:
+    """--eval-freq picks the best model: it must see what training's policy sees. A YAML's clip_obs 0.5 and
+    epsilon 0.25 apply to the evaluation too (VecNormalize's defaults are 10 and 1e-8)."""
+    from stable_baselines3.common.logger import configure
+
+    from humanoid_walk_cli.eval_curve import GreedyEvalCallback
+    from humanoid_walk_cli.normalize import load_for_eval
+
+    norm = {"norm_obs": True, "norm_reward": False, "clip_obs": 0.5, "epsilon": 0.25}
+    run = prepare(
+        TrainConfig("ppo", ENV_ID, n_timesteps=128, seed=2, log_folder=str(tmp_path), yaml_entry=ENTRY,
+                    hyperparams={**TINY, "normalize": norm})
+    )  # fmt: skip
+    execute(run)
+    train_norm = load_for_eval(make_vec_env(ENV_ID, run.env_kwargs, run.settings.env_wrapper, n_envs=2),
+                               stats_path(run.run_dir, ENV_ID))  # fmt: skip
+    assert (train_norm.clip_obs, train_norm.epsilon) == (0.5, 0.25) and train_norm.obs_rms.count > 128
+    model = load_agent(get_algo("ppo"), run.run_dir, ENV_ID, read_config(run.run_dir, ENV_ID), train_norm)
+    assert model.get_vec_normalize_env() is train_norm
+    raw: list[_RawObservations] = []
+
+    def make_venv():
+        raw.append(_RawObservations(make_vec_env(ENV_ID, run.env_kwargs, run.settings.env_wrapper, n_envs=1)))
+        return raw[-1]
+
+    policy_saw: list[np.ndarray] = []
+    predict = model.predict
+
+    def recording_predict(obs, *args, **kwargs):
+        policy_saw.append(np.array(obs, copy=True))
+        return predict(obs, *args, **kwargs)
+
+    model.predict = recording_predict
+    model.set_logger(configure(None, []))
+    callback = GreedyEvalCallback(make_venv, run.run_dir, every=1, episodes=1, seed=7)
+    callback.init_callback(model)
+    try:
+        callback._evaluate()
+    finally:
+        train_norm.close()
+    assert len(policy_saw) >= 100
+    seen = np.concatenate(policy_saw)
+    assert np.abs(seen).max() <= 0.5 and np.isclose(np.abs(seen).max(), 0.5)  # clipped at training's 0.5
+    mean, var = train_norm.obs_rms.mean, train_norm.obs_rms.var
+    for k, obs in enumerate(policy_saw):
+        expected = np.clip((raw[0].seen[k] - mean) / np.sqrt(var + 0.25), -0.5, 0.5)
+        np.testing.assert_allclose(obs, expected, rtol=1e-5, atol=1e-6)
