@@ -38,6 +38,22 @@ if TYPE_CHECKING:
 # build envs and agents, so that bad input is refused at once.
 #: Agent steps when neither ``-n`` nor the agent's YAML gives a budget (one aided episode is 1,000).
 DEFAULT_TIMESTEPS = 10_000
+#: ``--eval-freq``'s evaluations reset with ``--seed`` plus this (apart from training's seeds).
+EVAL_SEED_OFFSET = 30_000
+
+
+def refuse_held_out_seeds(seeds: Any, what: str) -> None:
+    """``humanoid_walk_env.seeds.refuse_held_out`` as a one-line usage error naming the option.
+
+    :param seeds: the reset seeds a search, a tuning run or a best-model selection would use
+    :param what: the option they come from
+    """
+    from humanoid_walk_env.seeds import refuse_held_out
+
+    try:
+        refuse_held_out(seeds, what)
+    except ValueError as error:
+        raise UsageError(str(error)) from None
 
 
 @dataclass
@@ -130,6 +146,9 @@ def prepare(config: TrainConfig) -> PreparedRun:
         raise UsageError(f"--eval-freq: must be >= 0 agent steps (0: none), got {config.eval_freq}")
     if config.eval_episodes < 1:
         raise UsageError(f"--eval-episodes: must be >= 1, got {config.eval_episodes}")
+    if config.eval_freq > 0 and config.seed is not None:
+        # The evaluations pick the best model: a choice, which the held-out reset seeds never take part in.
+        refuse_held_out_seeds(config.seed + EVAL_SEED_OFFSET, "--seed (--eval-freq evaluates on --seed + 30000)")
     if config.eval_steps < 0:
         raise UsageError(f"--eval-steps: must be >= 0, got {config.eval_steps}")
     if not config.interval_seconds > 0:
@@ -328,7 +347,7 @@ def execute(
             if config.eval_freq > 0:
                 from humanoid_walk_cli.eval_curve import GreedyEvalCallback
 
-                eval_seed = None if config.seed is None else config.seed + 30_000
+                eval_seed = None if config.seed is None else config.seed + EVAL_SEED_OFFSET
                 callbacks.append(
                     GreedyEvalCallback(
                         lambda: build_venv(run, 1, eval_seed, monitor=False),

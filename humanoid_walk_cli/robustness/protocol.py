@@ -21,6 +21,7 @@ from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 from humanoid_walk_cli.parsing import UsageError
+from humanoid_walk_env.seeds import held_out_seeds
 
 #: Direction name -> unit vector (world frame; +x is forward, +y left).
 DIRECTIONS: dict[str, tuple[float, float]] = {
@@ -50,7 +51,7 @@ class Protocol:
     :param episode_s: length of the nominal, friction, slope and ice episodes (the registered 16.7 s)
     """
 
-    seeds: tuple[int, ...] = (1000, 1001, 1002, 1003, 1004)
+    seeds: tuple[int, ...] = tuple(held_out_seeds(5))
     directions: tuple[str, ...] = tuple(DIRECTIONS)
     impulses: tuple[float, ...] = (10.0, 20.0, 40.0, 60.0)
     push_seconds: float = 0.2
@@ -107,11 +108,12 @@ def _numbers(name: str, values: Sequence[Any], low: float, strict: bool = False)
             raise UsageError(f"{name}: values must be finite numbers {bound}, got {v!r}")
 
 
-#: The issue's protocol: 5 fresh seeds (none of them tuned on), 4 x 4 x 4 pushes each.
+#: The full protocol: the first 5 held-out reset seeds (``humanoid_walk_env.seeds``: no search, tuning or
+#: model selection uses them; compare variants while developing on other ``--seeds``), 4 x 4 x 4 pushes each.
 FULL = Protocol()
-#: A shorter run: 2 seeds, 2 phases, the impulses of the goals and the extreme grounds.
+#: A shorter run: 2 held-out seeds, 2 phases, the impulses of the goals and the extreme grounds.
 QUICK = Protocol(
-    seeds=(1000, 1001), impulses=(20.0, 40.0, 60.0), phases=(0.0, 0.5), frictions=(0.3, 0.1, 0.05),
+    seeds=tuple(held_out_seeds(2)), impulses=(20.0, 40.0, 60.0), phases=(0.0, 0.5), frictions=(0.3, 0.1, 0.05),
     slopes=(-8.0, -5.0, 5.0, 8.0),
 )  # fmt: skip
 #: For tests: one seed, one push, one of each ground, short episodes.

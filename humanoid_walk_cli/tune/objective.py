@@ -14,7 +14,14 @@ from typing import Any
 import optuna
 
 from humanoid_walk_cli.parsing import UsageError
-from humanoid_walk_cli.train import DEFAULT_TIMESTEPS, PreparedRun, TrainConfig, build_venv, prepare
+from humanoid_walk_cli.train import (
+    DEFAULT_TIMESTEPS,
+    PreparedRun,
+    TrainConfig,
+    build_venv,
+    prepare,
+    refuse_held_out_seeds,
+)
 from humanoid_walk_cli.tune.pruning import TrialEvalCallback
 from humanoid_walk_cli.tune.spaces import search_space
 from humanoid_walk_sb3 import run_policy
@@ -25,6 +32,8 @@ WRAPPER_KEYS: dict[str, tuple[str, ...]] = {"nn-delayed-q": ("scales",)}
 #: The user attributes a finished trial carries.
 HYPERPARAMS_ATTR = "hyperparams"
 WRAPPER_ATTR = "env_wrapper"
+#: A trial's evaluations reset with the study's seed plus this.
+EVAL_SEED_OFFSET = 10_000
 
 
 @dataclass
@@ -65,6 +74,10 @@ class TuneConfig:
             raise UsageError(f"--eval-steps: must be >= 1 control step, got {self.eval_steps}")
         # Resolves the algo, the env id, the YAML entry and the env kwargs, raising on bad ones ...
         run = self.prepare({}, None)
+        # A search chooses: the held-out reset seeds, kept for headline figures, take no part in it.
+        n_envs = int(run.settings.n_envs or 1)
+        refuse_held_out_seeds(range(self.seed, self.seed + n_envs), "--seed (the trials' training envs)")
+        refuse_held_out_seeds(self.seed + EVAL_SEED_OFFSET, "--seed (the trials' evaluations use --seed + 10000)")
         # ... and builds the agent once with the fixed overrides, so that a bad one is one error now
         # rather than every trial failing later.
         venv = build_venv(run, 1, self.seed, monitor=False)
@@ -177,7 +190,7 @@ def objective(config: TuneConfig, trial: optuna.Trial) -> float:
             raise UsageError(f"--algo: {config.algo} does not learn; there is nothing to tune")
 
         def score(model: Any) -> float:
-            return greedy_velocity(run, model, config.eval_steps, config.seed + 10_000)
+            return greedy_velocity(run, model, config.eval_steps, config.seed + EVAL_SEED_OFFSET)
 
         eval_every = max(1, budget // config.n_evaluations)
         callback = TrialEvalCallback(trial, score, eval_every, config.n_evaluations, config.verbose)
