@@ -31,6 +31,9 @@ SERVO_DEFAULTS: dict[str, Any] = {"kp": None, "kd": None}
 #: The ``assist`` group (the torso's balance aid, when on): roll/pitch and yaw stiffness and damping.
 ASSIST_DEFAULTS: dict[str, float] = {"kp": 1500.0, "kd": 150.0, "kp_yaw": 300.0, "kd_yaw": 30.0}
 
+#: The ``sensors`` group (``sensors/``): noise and bias on the observation, a control delay; none by default.
+SENSOR_DEFAULTS: dict[str, Any] = {"noise": None, "bias": None, "delay": 0}
+
 _TASK_OPTIONS = tuple(dict.fromkeys(o for cls in TASKS.values() for o in cls.options))
 #: Flat keyword -> (group, key in that group).
 FLAT_KEYWORDS: dict[str, tuple[str, str]] = {
@@ -44,6 +47,9 @@ FLAT_KEYWORDS: dict[str, tuple[str, str]] = {
     "assist_kd_yaw": ("assist", "kd_yaw"),
     **{k: ("arena", k) for k in Arena.options},
     **{k: ("task", k) for k in _TASK_OPTIONS},
+    "sensor_noise": ("sensors", "noise"),
+    "sensor_bias": ("sensors", "bias"),
+    "control_delay": ("sensors", "delay"),
     "width": ("render_size", "width"),
     "height": ("render_size", "height"),
 }
@@ -51,7 +57,7 @@ FLAT_KEYWORDS: dict[str, tuple[str, str]] = {
 #: The constructor's own parameters (the groups and the few ungrouped ones).
 GROUPED_ARGUMENTS = (
     "model", "control", "task", "arena", "physics", "servos", "assist", "reset_noise_scale", "render_mode",
-    "render_size", "substep_hooks",
+    "render_size", "substep_hooks", "sensors",
 )  # fmt: skip
 #: Every keyword ``HumanoidWalkEnv`` takes: its parameters, then the flat keywords.
 ARGUMENT_NAMES = GROUPED_ARGUMENTS + tuple(FLAT_KEYWORDS)

@@ -15,6 +15,7 @@ from humanoid_walk_env.arenas import Arena
 from humanoid_walk_env.arguments import (
     PHYSICS_DEFAULTS,
     RENDER_MODES,
+    SENSOR_DEFAULTS,
     SERVO_DEFAULTS,
     assist_settings,
     check_arguments,
@@ -29,6 +30,7 @@ from humanoid_walk_env.checks import is_number
 from humanoid_walk_env.foot_contacts import FootContactCounter
 from humanoid_walk_env.pd_servos import DEFAULT_KP, joint_gains
 from humanoid_walk_env.replay import MAX_REPLAY_STEPS, EpisodeRecord, pickled_state
+from humanoid_walk_env.sensors import ActionDelay, SensorNoise, check_control_delay
 from humanoid_walk_env.sim import Simulation
 from humanoid_walk_env.substeps import AssistHook, ContactHook, PowerHook, SubstepLoop
 from humanoid_walk_env.tasks import Task, make_task
@@ -179,6 +181,7 @@ class HumanoidWalkEnv(gym.Env):
     | render_mode | None | "rgb_array" (headless, TinyRenderer) or "human" (PyBullet's GUI) |
     | render_size | (320, 240) | size of rgb_array frames (``width``, ``height``) |
     | substep_hooks | () | extra hooks around every physics step, after the aid and the contacts (``substeps.py``) |
+    | sensors | None: exact | ``{"noise", "bias", "delay"}`` (``sensor_noise``, ``sensor_bias``, ``control_delay``) |
 
     The aid's flat keywords: ``balance_assist``, ``assist_kp``, ``assist_kd``, ``assist_kp_yaw``, ``assist_kd_yaw``.
     The physics': ``frame_skip`` 4, ``physics_hz`` 240, ``physics_rate_contacts`` True, ``physics_rate_power``
@@ -194,6 +197,14 @@ class HumanoidWalkEnv(gym.Env):
     world frame, zeros without a push). ``physics_rate_contacts`` counts foot contacts after every physics step
     (False: once per control step); ``physics_rate_power`` gives ``mechanical_power`` averaged over the physics
     steps (False: sampled at the end).
+
+    The sensors (``sensors/``): ``sensor_noise`` (``{channel: std}`` or ``"imu"``) and ``sensor_bias``
+    (``{channel: offset}``) put Gaussian noise and a constant offset on what the agent observes, in physical units
+    (m, rad, m/s, rad/s; a channel is an observation name or a group: ``torso_velocity``, ``torso_rates``,
+    ``torso_angles``, ``joint_positions``, ``joint_velocities``, ``head``); the noise is seeded from the reset's
+    ``np_random``, so a seed replays it. ``control_delay`` (0-2) acts each action that many control steps later,
+    the body held in its start pose meanwhile. Reward, termination and ``info`` stay exact; the defaults build
+    nothing (v0 and v1 unchanged).
 
     ``env.set_assist(kp, kd)`` changes the aid between episodes (a curriculum lowers it this way;
     ``docs/balance_aid.md``).
@@ -241,6 +252,7 @@ class HumanoidWalkEnv(gym.Env):
         render_mode: str | None = None,
         render_size: tuple[int, int] = (320, 240),
         substep_hooks: Sequence[Any] = (),
+        sensors: Mapping[str, Any] | None = None,
         **flat: Any,
     ) -> None:
         # Every constructor argument, first thing (so arguments added later are kept too): a pickled
@@ -252,6 +264,9 @@ class HumanoidWalkEnv(gym.Env):
         physics_ = merged("physics", physics, groups.get("physics", {}), PHYSICS_DEFAULTS)
         servos_ = merged("servos", servos, groups.get("servos", {}), SERVO_DEFAULTS)
         assist_ = assist_settings(assist, groups.get("assist", {}))
+        sensors_ = merged("sensors", sensors, groups.get("sensors", {}), SENSOR_DEFAULTS)
+        #: Control steps between an action and its effect (``sensors/delay.py``; 0 by default).
+        self.control_delay = check_control_delay(sensors_["delay"])
         check_arguments(model, control, physics_, reset_noise_scale, render_mode)
         self.width, self.height = render_size_of(render_size, groups.get("render_size", {}))
         extra_hooks = check_hooks(substep_hooks)
@@ -280,10 +295,39 @@ class HumanoidWalkEnv(gym.Env):
         # agent's actions, so a pickled copy replays through the same hooks.
         self._observation_hooks: list[Any] = []
         self._action_hooks: list[Any] = []
-        # 3. Spaces declared.
+        # 3. Spaces declared; the sensors (noise, bias, delay) hooked in by name (none by default).
         self._declare_spaces()
+        self._build_sensors(sensors_)
         # 4. The start pose, kept as a physics snapshot that every reset restores.
         self._take_start_snapshot()
+
+    def _build_sensors(self, sensors: Mapping[str, Any]) -> None:
+        n = self.body.n_joints
+        units = np.ones(len(self.observation_names))  # observation units per physical unit, by index
+        units[10 : 10 + n] = 1.0 / self._joint_half  # rad -> the normalised joint positions
+        units[10 + n : 10 + 2 * n] = JOINT_VELOCITY_SCALE  # rad/s -> the scaled joint velocities
+        try:
+            noise = SensorNoise(sensors["noise"], sensors["bias"], self.observation_names, units)
+        except ValueError:
+            self._sim.close()
+            raise
+        #: The observation's noise and bias per index (``sensors.SensorNoise``: ``std``, ``bias`` in observation
+        #: units), None without them.
+        self.sensor_noise: SensorNoise | None = noise if noise.active else None
+        if noise.active:
+            self._observation_hooks.append(noise)
+        if self.control_delay:
+            self._action_hooks.append(ActionDelay(self.control_delay))
+
+    def hold_action(self, joint_positions: np.ndarray) -> np.ndarray:
+        """The action that holds ``joint_positions`` (rad): their normalised targets, and in ``control="pd"`` no
+        torque offsets; in ``control="torque"`` no torque. A ``control_delay`` starts each episode with it."""
+        if self.control == "torque":
+            return np.zeros(self._action_shape)
+        targets = np.clip(self.target_to_action(joint_positions), -1.0, 1.0)
+        if self.control == "pd":
+            return np.concatenate([targets, np.zeros(self.body.n_joints)])
+        return targets
 
     def _build_world(self, frame_skip: int, physics_hz: float, foot_friction: float, extra_hooks: list) -> None:
         # Whatever runs at the physics rate (the aid, the contact counter, the pd servos, a hook) needs one

@@ -12,7 +12,7 @@ from typing import Any
 from humanoid_walk_cli.algos import ALGOS, get_algo
 from humanoid_walk_cli.envs import ENV_IDS, check_env_id, normalise_env_kwargs
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
-from humanoid_walk_cli.robustness.protocol import DIRECTIONS, PRESETS, Protocol, with_overrides
+from humanoid_walk_cli.robustness.protocol import DIRECTIONS, PRESETS, SENSOR_CONDITIONS, Protocol, with_overrides
 from humanoid_walk_cli.robustness.runner import AgentSpec, TrialResult, run_protocol
 
 
@@ -35,6 +35,10 @@ def add_robustness_parser(sub: Any) -> None:
     p.add_argument("--phases", type=float, nargs="+", default=None, help="gait phases to push at, in [0, 1)")
     p.add_argument("--frictions", type=float, nargs="+", default=None, help="ground frictions from the start")
     p.add_argument("--slopes", type=float, nargs="+", default=None, help="ground slopes, degrees (+ uphill)")
+    p.add_argument(
+        "--sensors", nargs="+", default=None, metavar="NAME",
+        help=f"sensor conditions on the nominal ground (none by default): {', '.join(SENSOR_CONDITIONS)}",
+    )  # fmt: skip
     p.add_argument("-j", "--jobs", type=int, default=1, help="worker processes, one seed each (default 1)")
     p.add_argument("-o", "--out", default="robustness", help="output folder (default: robustness)")
     p.add_argument(
@@ -56,7 +60,7 @@ def protocol_of(args: argparse.Namespace) -> Protocol:
     try:
         return with_overrides(
             PRESETS[args.preset], seeds=args.seeds, directions=args.directions, impulses=args.impulses,
-            phases=args.phases, frictions=args.frictions, slopes=args.slopes,
+            phases=args.phases, frictions=args.frictions, slopes=args.slopes, sensors=args.sensors,
         )  # fmt: skip
     except TypeError as error:
         raise UsageError(f"robustness: {error}") from error

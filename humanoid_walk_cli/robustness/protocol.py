@@ -9,8 +9,11 @@ Per reset seed: one unperturbed episode (the *nominal* run), then
 - **friction**: the ground's friction from the first physics step (``friction_schedule [[0, f]]``: the env's
   ``ground_friction`` still says the nominal value, so nothing that reads it is told);
 - **slopes**: the ground tilted (degrees, positive: walking uphill);
-- **ice**: the friction drops to ``ice_friction`` at ``ice_on_s`` and comes back at ``ice_off_s``, unannounced.
-Friction, slope and ice episodes last the whole episode (``episode_s``).
+- **ice**: the friction drops to ``ice_friction`` at ``ice_on_s`` and comes back at ``ice_off_s``, unannounced;
+- **sensors** (none unless asked for: ``sensors``): the level nominal ground seen through a robot's sensors and
+  driven through its latency, :data:`SENSOR_CONDITIONS` (the env's ``sensor_noise``, ``sensor_bias`` and
+  ``control_delay``; ``humanoid_walk_env/sensors/``).
+Friction, slope, ice and sensor episodes last the whole episode (``episode_s``).
 """
 
 from __future__ import annotations
@@ -32,6 +35,18 @@ DIRECTIONS: dict[str, tuple[float, float]] = {
 }
 
 
+#: Sensor conditions by name: the env's sensor options (physical units; ``sensor_noise="imu"`` is
+#: ``humanoid_walk_env.sensors.IMU_NOISE``: base velocity 0.05 m/s, rates 0.01 rad/s, encoders 0.002 rad, ...).
+SENSOR_CONDITIONS: dict[str, dict[str, Any]] = {
+    "imu": {"sensor_noise": "imu"},
+    "imu_delay1": {"sensor_noise": "imu", "control_delay": 1},
+    "delay1": {"control_delay": 1},
+    "delay2": {"control_delay": 2},
+    "velocity_noise_0.1": {"sensor_noise": {"torso_velocity": 0.1}},
+    "vy_bias_0.05": {"sensor_bias": {"torso_vy": 0.05}},
+}
+
+
 @dataclass(frozen=True)
 class Protocol:
     """Every setting of the protocol (seconds, N*s, degrees).
@@ -49,6 +64,7 @@ class Protocol:
     :param ice_on_s: when the ice begins
     :param ice_off_s: when it ends
     :param episode_s: length of the nominal, friction, slope and ice episodes (the registered 16.7 s)
+    :param sensors: names of :data:`SENSOR_CONDITIONS` to run on the nominal ground (none by default)
     """
 
     seeds: tuple[int, ...] = tuple(held_out_seeds(5))
@@ -64,6 +80,7 @@ class Protocol:
     ice_on_s: float = 5.0
     ice_off_s: float = 10.0
     episode_s: float = 1000 / 60.0
+    sensors: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         check_protocol(self)
@@ -94,6 +111,9 @@ def check_protocol(p: Protocol) -> None:
         _numbers(f"protocol {name}", (getattr(p, name),), low=0.0, strict=True)
     for name in ("push_after_s", "recovery_s", "ice_on_s"):
         _numbers(f"protocol {name}", (getattr(p, name),), low=0.0)
+    for name in p.sensors:
+        if name not in SENSOR_CONDITIONS:
+            raise UsageError(f"--sensors: unknown condition {name!r}; allowed: {', '.join(SENSOR_CONDITIONS)}")
     if p.ice_friction is not None:
         _numbers("--ice-friction", (p.ice_friction,), low=0.0)
         if not p.ice_on_s < p.ice_off_s:
@@ -149,6 +169,7 @@ class Trial:
     :param phase_by_time: the push time comes from ``push_after_s + phase`` (no strides in the nominal run)
     :param friction: the ground's friction (the ice's for an ice episode)
     :param slope: degrees
+    :param sensors: the sensor condition's name (:data:`SENSOR_CONDITIONS`; "" otherwise)
     """
 
     test: str
@@ -162,6 +183,7 @@ class Trial:
     phase_by_time: bool = False
     friction: float = math.nan
     slope: float = 0.0
+    sensors: str = ""
 
 
 def nominal_trial(p: Protocol, seed: int) -> Trial:
@@ -180,6 +202,7 @@ def ground_trials(p: Protocol, seed: int, nominal_friction: float) -> list[Trial
     if p.ice_friction is not None:
         ice = {"friction_schedule": [[p.ice_on_s, p.ice_friction], [p.ice_off_s, nominal_friction]]}
         out.append(Trial("ice", seed, ice, p.episode_s, friction=p.ice_friction))
+    out += [Trial("sensors", seed, dict(SENSOR_CONDITIONS[s]), p.episode_s, sensors=s) for s in p.sensors]
     return out
 
 

@@ -7,6 +7,7 @@ import csv
 import math
 import pathlib
 from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -142,7 +143,7 @@ def robustness_markdown(
                 lines.append("")
                 lines.append(f"(No strides found in some nominal runs: pushed at {p.push_after_s:g} s + phase.)")
             lines.append("")
-        grounds = by_test(runs, "friction") + by_test(runs, "slope") + by_test(runs, "ice")
+        grounds = by_test(runs, "friction") + by_test(runs, "slope") + by_test(runs, "ice") + by_test(runs, "sensors")
         if grounds:
             lines.append("| ground | no fall | distance (m) | speed over the last 3 s (m/s, mean) |")
             lines.append("|---|---|---|---|")
@@ -168,10 +169,25 @@ def _ground_groups(grounds: Sequence[TrialResult], p: Protocol) -> dict[str, lis
             key = f"friction {t.friction:g} from the start (not told)"
         elif t.test == "slope":
             key = f"slope {t.slope:+g} deg ({'uphill' if t.slope > 0 else 'downhill'})"
+        elif t.test == "sensors":
+            key = f"sensors {t.sensors} ({_sensor_words(t.env_kwargs)}), level nominal ground"
         else:
             key = f"ice: friction {t.friction:g} from {p.ice_on_s:g} s to {p.ice_off_s:g} s (not told)"
         out.setdefault(key, []).append(r)
     return out
+
+
+def _sensor_words(kwargs: Mapping[str, Any]) -> str:
+    words = []
+    for name, value in kwargs.items():
+        if name == "control_delay":
+            words.append(f"delay {value} step{'s' if value != 1 else ''}")
+        elif isinstance(value, Mapping):
+            kind = "noise" if name == "sensor_noise" else "bias"
+            words += [f"{channel} {kind} {v:g}" for channel, v in value.items()]
+        else:
+            words.append(f"{value} noise")
+    return ", ".join(words)
 
 
 def write_robustness_csv(results: Sequence[TrialResult], path: pathlib.Path) -> pathlib.Path:
