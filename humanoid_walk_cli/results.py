@@ -40,6 +40,7 @@ class Column:
         return {
             "final_velocity": run.final_velocity,
             "eval_velocity": evaluation.get("forward_velocity", _NAN),
+            "eval_walking_velocity": evaluation.get("walking_velocity", _NAN),
             "eval_distance": evaluation.get("mean_distance", _NAN),
             "eval_distance_before_fall": evaluation.get("mean_distance_before_fall", _NAN),
             "eval_falls_per_min": evaluation.get("falls_per_min", _NAN),
@@ -65,9 +66,20 @@ def _lowest_walking(run: RunSummary) -> float:
     return _NAN if level is None else float(level)
 
 
+#: What the evaluation's figures measure, under every table: the velocity and the distance differ when a run falls.
+MEASURES_NOTE = (
+    "The evaluation runs the policy greedily for the eval steps in each of the run's envs, starting a new episode "
+    "after each end. *eval velocity, falls counted*: forward progress over the simulated time, a fall's jump back "
+    "to the start counted as negative progress (the paper's measure: a fall costs the distance it walked), so a "
+    "run that falls near the end of a long walk scores low; *eval walking speed*: the same progress without the "
+    "jumps back, how fast it moves while up; *eval distance / episode* and *episode length*: means over the "
+    "episodes that ended within the evaluation (one that falls at step 961 of 1000 counts its whole distance)."
+)
+
 COLUMNS = (
     Column("final_velocity", "velocity, final interval (m/s)", 2),
-    Column("eval_velocity", "eval velocity (m/s)", 2),
+    Column("eval_velocity", "eval velocity, falls counted (m/s)", 2),
+    Column("eval_walking_velocity", "eval walking speed (m/s)", 2),
     Column("eval_distance", "eval distance / episode (m)", 1),
     Column("eval_distance_before_fall", "eval distance before the fall (m)", 1),
     Column("eval_falls_per_min", "eval falls / min", 1),
@@ -179,6 +191,7 @@ def markdown(table: Sequence[Row], header: str = "") -> str:
             cells = [_cell(row, c.key, c.digits) for c in GAIT_COLUMNS]
             lines.append(f"| {row.label} ({row.aid}) | {row.gait} | " + " | ".join(cells) + " |")
         lines += ["", legend(), ""]
+    lines.append(f"{MEASURES_NOTE}\n")
     lines.append(f"Each cell: {INTERVAL_NOTE}.")
     return "\n".join(lines) + "\n"
 

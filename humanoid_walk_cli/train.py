@@ -5,6 +5,8 @@
 
 from __future__ import annotations
 
+import importlib
+import inspect
 import math
 import pathlib
 import time
@@ -227,7 +229,25 @@ def planned_control_steps(run: PreparedRun) -> int:
     """
     interval = _wrapper_interval(run.settings.env_wrapper)
     ladder = len(run.config.ladder_levels or ()) * 1000  # at most: a full episode per level and env
-    return _budget(run, interval) * interval + (run.config.eval_steps + ladder) * int(run.settings.n_envs or 1)
+    rollout = _rollout_steps(run)
+    trained = math.ceil(_budget(run, interval) / rollout) * rollout
+    return trained * interval + (run.config.eval_steps + ladder) * int(run.settings.n_envs or 1)
+
+
+def _rollout_steps(run: PreparedRun) -> int:
+    """Agent steps an on-policy learner collects per update (``n_steps`` x envs), 1 for any other agent. SB3's
+    on-policy ``learn`` runs whole rollouts until it has at least the budget: PPO with 1024 steps on 2 envs takes
+    24,576 steps for a budget of 24,000."""
+    if run.spec.algo_class is None:
+        return 1
+    from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
+
+    module_name, _, class_name = run.spec.algo_class.rpartition(".")
+    cls = getattr(importlib.import_module(module_name), class_name)
+    if not (isinstance(cls, type) and issubclass(cls, OnPolicyAlgorithm)):
+        return 1
+    n_steps = run.settings.algo_kwargs.get("n_steps", inspect.signature(cls).parameters["n_steps"].default)
+    return max(1, int(n_steps) * int(run.settings.n_envs or 1))
 
 
 def _wrapper_interval(env_wrapper: Any) -> int:

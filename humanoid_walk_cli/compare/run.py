@@ -4,6 +4,7 @@ run's rl-zoo3 folder under ``logs/`` and its tensorboard run under ``tb/<env>/``
 
 from __future__ import annotations
 
+import math
 import multiprocessing as mp
 import os
 import pathlib
@@ -351,12 +352,37 @@ def _collect(
         tqdm.write(failures[-1])
         return
     summaries.append(summary)
-    eval_v = (summary.evaluation or {}).get("forward_velocity", float("nan"))
+    tqdm.write(run_line(summary, name))
+
+
+def run_line(summary: RunSummary, name: str) -> str:
+    """The console line of a finished run: what it measured, leaving out what it has not (a shipped walker was
+    played, not trained here: no training interval, no training time).
+
+    :param summary: the run's summary
+    :param name: the run's display name
+    """
+    evaluation = summary.evaluation or {}
+    parts = []
+    if math.isfinite(summary.final_velocity):
+        parts.append(f"final interval {summary.final_velocity:.2f} m/s")
+    elif summary.control_steps == 0:
+        parts.append("played, not trained")
+    eval_v = evaluation.get("forward_velocity", math.nan)
+    if math.isfinite(eval_v):
+        walking = evaluation.get("walking_velocity", math.nan)
+        falls = evaluation.get("falls", math.nan)
+        eval_text = f"eval {eval_v:.2f} m/s falls counted"
+        if math.isfinite(walking) and falls:
+            eval_text += f" ({walking:.2f} m/s walking, {falls:.0f} fell)"
+        parts.append(eval_text)
+    distance = evaluation.get("mean_distance", math.nan)
+    if math.isfinite(distance):
+        parts.append(f"{distance:.1f} m / episode")
+    if math.isfinite(summary.wall_time):
+        parts.append(f"{summary.wall_time:.0f} s")
     state = "interrupted" if summary.interrupted else "done"
-    tqdm.write(
-        f"  {state}: {name} ({aid_words(run_aid_kp(summary))}): final interval {summary.final_velocity:.2f} m/s, "
-        f"eval {eval_v:.2f} m/s, {summary.wall_time:.0f} s"
-    )
+    return f"  {state}: {name} ({aid_words(run_aid_kp(summary))}): " + ", ".join(parts)
 
 
 def machine() -> str:

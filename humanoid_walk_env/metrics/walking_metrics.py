@@ -117,7 +117,8 @@ class WalkingSummary:
     """Totals over everything seen so far, for tables.
 
     :param sim_time: simulated seconds per env
-    :param forward_velocity: total progress (fall resets included) / total simulated time, m/s
+    :param forward_velocity: total progress (fall resets included) / total simulated time, m/s: a fall's jump back
+        to the start counts as negative progress (the paper's measure: falling costs the distance walked)
     :param mean_distance: mean distance of the finished episodes (NaN if none finished)
     :param mean_episode_length: mean control steps of the finished episodes (NaN if none finished)
     :param episodes: number of finished episodes
@@ -153,6 +154,8 @@ class WalkingSummary:
     cost_of_transport_with_assist: float = _NAN
     gait: GaitParameters | None = None
     mean_distance_before_fall: float = _NAN
+    #: Forward progress without the falls' jumps back / total simulated time, m/s: how fast it walks while up.
+    walking_velocity: float = _NAN
 
 
 def cost_of_transport(energy: float, total_mass: float, distance: float, min_distance: float) -> float:
@@ -397,6 +400,7 @@ class WalkingMetrics:
         return WalkingSummary(
             sim_time=seconds / self.n_envs,
             forward_velocity=self._total["progress"] / seconds if seconds > 0 else math.nan,
+            walking_velocity=self._total["walked"] / seconds if seconds > 0 else math.nan,
             mean_distance=float(np.mean(distances)) if distances else math.nan,
             mean_distance_before_fall=float(np.mean([e.distance_before_fall for e in self.episodes]))
             if self.episodes
