@@ -123,3 +123,25 @@ def test_a_learner_acts_in_every_perturbed_episode_not_only_the_nominal_one():
         assert (r.fell, round(r.seconds, 6), round(r.distance, 6)) == nets, r.trial.test
         teacher = alone("balanced-gait", "logs", 0, r.trial)
         assert abs(r.distance - teacher[2]) > 1e-3, f"{r.trial.test}: the teacher's episode, not the learner's"
+
+
+def test_the_friction_goal_needs_no_fall_a_lunge_past_5_m_is_not_walking():
+    from humanoid_walk_cli.robustness.protocol import ground_trials
+    from humanoid_walk_cli.robustness.report import goals
+    from humanoid_walk_cli.robustness.runner import TrialResult
+
+    protocol = Protocol(seeds=(1, 2), frictions=(0.1,), slopes=(), ice_friction=None)
+
+    def result(seed: int, fell: bool, distance: float) -> TrialResult:
+        (trial,) = ground_trials(protocol, seed, 1.0)
+        return TrialResult("balanced-gait", "HumanoidWalk-v1", trial, fell, 9.0 if fell else 16.7, distance, 0.3)
+
+    def friction_goal(results):
+        (row,) = [g for g in goals(results, protocol) if g[0].startswith("friction 0.1")]
+        return row
+
+    walked = [result(1, False, 5.2), result(2, False, 5.6)]
+    name = "friction 0.1 from the start, not told: >= 5 m, no fall"
+    assert friction_goal(walked) == (name, "2/2 (5.2-5.6 m, 0 falls)", "met")
+    lunged = [result(1, False, 5.2), result(2, True, 6.3)]  # past 5 m, then down
+    assert friction_goal(lunged)[1:] == ("1/2 (5.2-6.3 m, 1 falls)", "missed")

@@ -75,8 +75,9 @@ def goals(results: Sequence[TrialResult], protocol: Protocol) -> list[tuple[str,
             lambda ok: f"{len(ok)}/{len(slopes)} ({_span([r.distance for r in slopes])} m)",
         ),
         _goal(
-            f"friction {GOAL_FRICTION:g} from the start, not told: >= {GOAL_FRICTION_DISTANCE:g} m",
-            ground, [r for r in ground if r.distance >= GOAL_FRICTION_DISTANCE],
+            # No fall too: a body that lunges and falls past 5 m did not walk there.
+            f"friction {GOAL_FRICTION:g} from the start, not told: >= {GOAL_FRICTION_DISTANCE:g} m, no fall",
+            ground, [r for r in ground if r.survived and r.distance >= GOAL_FRICTION_DISTANCE],
             lambda ok: f"{len(ok)}/{len(ground)} ({_span([r.distance for r in ground])} m, "
             f"{sum(r.fell for r in ground)} falls)",
         ),
