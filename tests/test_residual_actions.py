@@ -60,6 +60,50 @@ def test_the_residual_moves_the_env_action_by_scale_and_is_clipped():
     wrapped.close()
 
 
+class _ActionsReceived(gym.Wrapper):
+    """Between the env and ResidualActions: keeps every action the env itself is given."""
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        self.actions: list[np.ndarray] = []
+
+    def step(self, action):
+        self.actions.append(np.array(action, copy=True))
+        return self.env.step(action)
+
+
+def test_a_nonzero_residual_moves_the_env_action_by_exactly_scale_times_r():
+    """What the env receives is the controller's action plus scale x r (clipped only at the env's bounds), every
+    step, and the walk that follows is the controller's with that action: the residual reaches the body."""
+    received = _ActionsReceived(make_env())
+    wrapped = ResidualActions(received, BalancedGait(received), scale=0.2, append_phase=False, append_action=True)
+    obs, _ = wrapped.reset(seed=3)
+    rng = np.random.default_rng(0)
+    low, high = wrapped.unwrapped.action_space.low, wrapped.unwrapped.action_space.high
+    sent, observed = [], []
+    for _ in range(30):
+        residual = rng.uniform(-1.0, 1.0, wrapped.action_space.shape).astype(np.float32)
+        obs, _, _, _, info = wrapped.step(residual)
+        expected = np.clip(info["controller_action"] + np.float32(0.2) * residual, low, high)
+        np.testing.assert_array_equal(received.actions[-1], expected)
+        inside = (expected > low) & (expected < high)
+        assert inside.sum() > len(expected) // 2  # most entries unclipped: the difference is the residual
+        np.testing.assert_allclose(
+            (received.actions[-1] - info["controller_action"])[inside], 0.2 * residual[inside], rtol=1e-5, atol=1e-6
+        )
+        assert np.abs(received.actions[-1] - info["controller_action"]).max() > 0.05
+        sent.append(received.actions[-1])
+        observed.append(obs[: received.observation_space.shape[0]])
+    wrapped.close()
+    # The same actions sent straight to a fresh env give the same observations: nothing else was changed.
+    env = make_env()
+    env.reset(seed=3)
+    for action, seen in zip(sent, observed):
+        obs, *_ = env.step(action)
+        np.testing.assert_array_equal(obs, seen)
+    env.close()
+
+
 def test_observation_names_and_phase():
     env = make_env()
     wrapped = ResidualActions(env, BalancedGait(env), append_phase=True, append_action=False)
@@ -134,25 +178,50 @@ def test_bad_controller_and_action_space():
     env.close()
 
 
-def test_walking_reward_terms_add_up_and_a_fall_is_penalised():
+def test_walking_reward_terms_have_their_known_values():
+    """Each term against numbers worked out by hand from the info the env gives (not the formula again)."""
+    env = WalkingReward(
+        make_env(), target_speed=1.2, speed_weight=2.0, alive_bonus=0.5, fall_penalty=7.0, energy_weight=0.1
+    )
+    env.reset(seed=0)
+    weight = env.unwrapped.total_mass * 9.81
+    assert weight == pytest.approx(41.0 * 9.81, rel=0.05)  # the body's 41 kg
+
+    def terms(v: float, power: float, fell: bool) -> tuple[float, tuple]:
+        return env.task.reward_terms(v, not fell, fell, power)
+
+    # Speed 0 (standing): tracking 2 x (1 - 1.2 / 1.2) = 0; at 0.6 m/s: 2 x (1 - 0.6 / 1.2) = 1; at 1.2: 2 (best);
+    # at 2.4: 0 again (too fast costs as much as standing); at 1.5: 1.5.
+    for v, tracking in ((0.0, 0.0), (0.6, 1.0), (1.2, 2.0), (2.4, 0.0), (1.5, 1.5)):
+        assert terms(v, 0.0, False)[1][0] == pytest.approx(tracking)
+    # Energy: 0.1 x power / (m g); a power of m g x 1 m/s gives 0.1. Walking at 1.2 m/s on it: 2 + 0.5 - 0.1.
+    reward, (tracking, alive, energy, fall) = terms(1.2, weight, False)
+    assert (tracking, alive, energy, fall) == (pytest.approx(2.0), 0.5, pytest.approx(0.1), 0.0)
+    assert reward == pytest.approx(2.4)
+    # A fall: no alive bonus, the penalty once: 2 + 0 - 0.1 - 7.
+    reward, (_, alive, _, fall) = terms(1.2, weight, True)
+    assert (alive, fall, reward) == (0.0, 7.0, pytest.approx(-5.1))
+    env.close()
+
+
+def test_walking_reward_in_an_episode_is_its_terms_and_a_fall_is_penalised():
     env = WalkingReward(
         make_env(), target_speed=1.2, speed_weight=2.0, alive_bonus=0.5, fall_penalty=7.0, energy_weight=0.1
     )
     env.reset(seed=0)
     terminated = truncated = False
     info: dict = {}
-    steps = 0
+    steps, rewards = 0, []
     while not (terminated or truncated) and steps < 400:  # zero actions: the body falls within a few seconds
         _, reward, terminated, truncated, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
         steps += 1
-        v = info["x_velocity"]
-        assert info["reward_tracking"] == pytest.approx(2.0 * (1 - abs(v - 1.2) / 1.2))
-        weight = env.unwrapped.total_mass * 9.81
-        assert info["reward_energy"] == pytest.approx(0.1 * info["mechanical_power"] / weight)
+        rewards.append(reward)
         total = info["reward_tracking"] + info["reward_alive"] - info["reward_energy"] - info["reward_fall"]
         assert reward == pytest.approx(total)
     assert terminated, "a humanoid with zero pd targets and offsets should fall"
     assert info["reward_fall"] == 7.0 and info["reward_alive"] == 0.0
+    # The last step pays the penalty once (tracking at most 2, so the step's reward is below 2 - 7).
+    assert rewards[-1] < -5.0 and all(r > -5.0 for r in rewards[:-1])
     env.close()
 
 
