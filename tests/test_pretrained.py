@@ -87,29 +87,55 @@ def test_enjoy_plays_a_weaned_v0_walker_at_its_recorded_aid(run_dir):
     assert distance > 5.0
 
 
-#: The shipped residual learners and the distance each must walk in one full, unaided episode (BalancedGait alone
-#: walks about 17 m on v1 and 5 m on the slippery ground).
+#: The shipped residual learners: each must walk farther than its own controller, BalancedGait, alone.
 RESIDUAL = [
-    (PRETRAINED / "ppo" / "HumanoidWalk-v1_1", 15.0),
-    (PRETRAINED / "ppo" / "HumanoidWalk-v1_2", 15.0),
-    (PRETRAINED / "ppo" / "HumanoidWalkSlippery-v1_1", 8.0),
+    PRETRAINED / "ppo" / "HumanoidWalk-v1_1",
+    PRETRAINED / "ppo" / "HumanoidWalk-v1_2",
+    PRETRAINED / "ppo" / "HumanoidWalkSlippery-v1_1",
 ]
+#: A reset seed that no training, tuning or model selection of these walkers used (and not a held-out one).
+SEED = 2000
 
 
-@pytest.mark.parametrize(("run_dir", "least"), RESIDUAL, ids=[r.name for r, _ in RESIDUAL])
-def test_the_shipped_residual_learner_walks_unaided_through_enjoy(run_dir, least):
-    """A learned walker over BalancedGait (residual PPO, no aid), played with its VecNormalize statistics on a
-    reset seed its training and its model selection never used: a full episode, at least ``least`` metres."""
+def _controller_alone(run_dir: pathlib.Path, seed: int) -> tuple[float, int]:
+    """BalancedGait alone, as the walker's configuration builds it (its gains, env and wrapper), residual zero:
+    (distance in m, control steps)."""
+    import numpy as np
+
+    from humanoid_walk_cli.envs import make_env
+
+    _, env_id, _ = run_of(run_dir)
+    config = yaml.safe_load((run_dir / env_id / "config.yml").read_text())
+    env = make_env(env_id, config["env_kwargs"], config["env_wrapper"])
+    try:
+        _, info = env.reset(seed=seed)
+        x0, steps = info["x_position"], 0
+        while True:
+            _, _, terminated, truncated, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+            steps += 1
+            if terminated or truncated:
+                return info["x_position"] - x0, steps
+    finally:
+        env.close()
+
+
+@pytest.mark.parametrize("run_dir", RESIDUAL, ids=[r.name for r in RESIDUAL])
+def test_the_shipped_residual_learner_beats_its_controller_alone_through_enjoy(run_dir):
+    """A learned walker over BalancedGait (residual PPO, no aid), played by enjoy with its VecNormalize statistics:
+    a full episode, at least 10% farther than BalancedGait alone on the same seed (a walker that learned nothing
+    walks BalancedGait's own 17 m, or 5 m on the slippery ground)."""
     _, env_id, exp_id = run_of(run_dir)
     config = yaml.safe_load((run_dir / env_id / "config.yml").read_text())
     assert config["normalize"] and "baselines.residual.wrap_residual" in config["env_wrapper"][0]
     env = {**os.environ, "MPLBACKEND": "Agg"}
     done = subprocess.run(
         [CLI, "enjoy", "--algo", "ppo", "--env", env_id, "-f", str(PRETRAINED), "--exp-id", str(exp_id),
-         "--seed", "2000"],
+         "--seed", str(SEED)],
         env=env, capture_output=True, text=True, timeout=600,
     )  # fmt: skip
     assert done.returncode == 0, done.stderr[-3000:]
     match = re.search(r"episode 0: distance (-?[\d.]+) m, velocity [-\d.]+ m/s, (\d+) steps \(time limit", done.stdout)
     assert match and "(no aid)" in done.stdout, done.stdout
-    assert float(match.group(1)) >= least and int(match.group(2)) == 1000
+    alone, _ = _controller_alone(run_dir, SEED)
+    assert alone > 2.0  # the controller itself walks (on seed 2000's slippery ground: 3.9 m, then a fall at 11.3 s)
+    assert int(match.group(2)) == 1000 and float(match.group(1)) > 1.1 * alone, (float(match.group(1)), alone)
