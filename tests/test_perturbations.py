@@ -132,3 +132,58 @@ def test_the_friction_change_is_unannounced_and_every_reset_restores_the_ground(
     env.reset(seed=0)
     assert client.getDynamicsInfo(ground, -1)[1] == pytest.approx(1.0)
     env.close()
+
+
+def _momenta(env) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The whole body's centre of mass, linear momentum and angular momentum about the centre of mass (world
+    frame), summed over its links from PyBullet's link states: sum m v, and sum m (r - c) x v + R I R^T w."""
+    client, body = env.body.client, env.body.body_id
+    parts = []
+    pos, orn = client.getBasePositionAndOrientation(body)  # the base's inertial frame
+    lin, ang = client.getBaseVelocity(body)
+    parts.append((-1, pos, orn, lin, ang))
+    for j in range(client.getNumJoints(body)):
+        s = client.getLinkState(body, j, computeLinkVelocity=1)
+        parts.append((j, s[0], s[1], s[6], s[7]))
+    masses = np.array([client.getDynamicsInfo(body, j)[0] for j, *_ in parts])
+    r = np.array([p[1] for p in parts])
+    v = np.array([p[3] for p in parts])
+    com = masses @ r / masses.sum()
+    angular = np.zeros(3)
+    for (j, _, orn, _, w), m, rj, vj in zip(parts, masses, r, v):
+        rot = np.array(client.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        inertia = rot @ np.diag(client.getDynamicsInfo(body, j)[2]) @ rot.T
+        angular += m * np.cross(rj - com, vj) + inertia @ np.asarray(w)
+    return com, masses @ v, angular
+
+
+@pytest.mark.parametrize("yaw", [0.0, math.pi / 2])
+def test_a_push_acts_at_the_centre_of_mass_in_the_world_frame(yaw):
+    """In free fall (the body lifted 3 m, held in its pose: only internal torques and gravity, which acts at the
+    centre of mass), a push changes the linear momentum by its impulse along the *world* axes whatever way the
+    body faces, and leaves the angular momentum about the centre of mass unchanged. A force in the link frame
+    would turn with the body (yaw 90 deg: along y); one at the base's origin, 0.3 m above the centre of mass,
+    would add (r_base - c) x J, about 3 kg m^2/s here."""
+    impulse = np.array([12.0, 0.0, 0.0])  # 240 N for 0.05 s, +x in the world, from 0.1 s
+    env = gym.make("HumanoidWalk-v1", pushes=[[0.1, 240.0, 0.0, 0.0, 0.05]], **PD).unwrapped
+    env.reset(seed=0)
+    client, body = env.body.client, env.body.body_id
+    pos, _ = client.getBasePositionAndOrientation(body)
+    lifted = [pos[0], pos[1], pos[2] + 3.0]
+    client.resetBasePositionAndOrientation(body, lifted, client.getQuaternionFromEuler([0, 0, yaw]))
+    client.resetBaseVelocity(body, [0, 0, 0], [0, 0, 0])
+    for j in range(client.getNumJoints(body)):
+        client.resetJointState(body, j, client.getJointState(body, j)[0], 0.0)
+    hold = _hold(env)
+    snapshots = []
+    for _ in range(12):  # 0.2 s: before (steps 0-5), during (6-8) and after the push (9-11)
+        snapshots.append(_momenta(env))
+        env.step(hold)
+    snapshots.append(_momenta(env))
+    (c0, p0, l0), (_, p1, l1) = snapshots[4], snapshots[11]
+    # Horizontally only the push acts (gravity is vertical): world +x, not the body's x.
+    np.testing.assert_allclose((p1 - p0)[:2], impulse[:2], atol=0.15)
+    lever = np.linalg.norm(np.cross(np.asarray(pos) - c0, impulse))
+    assert lever > 2.0  # the base's origin is far enough from the centre of mass for its torque to show
+    assert np.linalg.norm(l1 - l0) < 0.1 * lever, (l1 - l0)
+    env.close()
