@@ -15,7 +15,7 @@ from typing import Any
 
 from humanoid_walk_cli.algos import ALGOS
 from humanoid_walk_cli.compare.queue import add_queue_arguments
-from humanoid_walk_cli.envs import COMPARE_ENV_IDS, ENV_IDS, VEC_ENVS
+from humanoid_walk_cli.envs import COMPARE_ENV_IDS, ENV_IDS, LATEST_ENV_ID, VEC_ENVS
 from humanoid_walk_cli.ladder.command import add_ladder_parser, run_ladder_command
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
 from humanoid_walk_cli.records import aid_words, env_aid_words
@@ -44,7 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     train = sub.add_parser("train", help="train one agent; logs/<algo>/<env>_<id>/ as rl-zoo3 lays it out")
     train.add_argument("--algo", required=True, help=f"one of: {', '.join(ALGOS)}")
-    train.add_argument("--env", default="HumanoidWalk-v0", help=f"one of: {', '.join(ENV_IDS)}")
+    train.add_argument("--env", default=LATEST_ENV_ID, help=f"one of: {', '.join(ENV_IDS)}")
     train.add_argument(
         "-n",
         "--n-timesteps",
@@ -94,7 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     enjoy = sub.add_parser("enjoy", help="run a saved agent, print distance and velocity per episode")
     enjoy.add_argument("--algo", required=True, help=f"one of: {', '.join(ALGOS)}")
-    enjoy.add_argument("--env", default="HumanoidWalk-v0", help=f"one of: {', '.join(ENV_IDS)}")
+    enjoy.add_argument("--env", default=LATEST_ENV_ID, help=f"one of: {', '.join(ENV_IDS)}")
     enjoy.add_argument("-f", "--folder", default="logs", help="the log folder train wrote")
     enjoy.add_argument("--exp-id", type=int, default=0, help="run number (0: the latest)")
     enjoy.add_argument("--episodes", type=int, default=1)
@@ -194,7 +194,41 @@ def build_parser() -> argparse.ArgumentParser:
     add_tune_parser(sub)
     add_ladder_parser(sub)
     add_robustness_parser(sub)
+    _add_defaults_and_examples(parser, sub)
     return parser
+
+
+#: One example per subcommand, shown at the end of its --help.
+EXAMPLES: dict[str, str] = {
+    "train": "humanoid-walk train --algo ppo --env HumanoidWalk-v2 -n 1000000 -tb tb   # from scratch, no aid\n"
+    "  humanoid-walk train --algo ppo --env HumanoidWalk-v1 --yaml-entry HumanoidWalk-v1-residual   # over "
+    "BalancedGait",
+    "enjoy": "humanoid-walk enjoy --algo ppo --env HumanoidWalk-v1 -f pretrained --video walk.gif",
+    "compare": "humanoid-walk compare --quick   # every agent, 2 seeds, a few minutes",
+    "tune": "humanoid-walk tune --algo tree-q --env HumanoidWalk-v0 --n-trials 40 -n 4000 -j 2",
+    "ladder": "humanoid-walk ladder --algo hand-coded --env HumanoidWalk-v0",
+    "robustness": "humanoid-walk robustness --algo balanced-gait --env HumanoidWalk-v1 --preset quick",
+}
+
+
+class _HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """Keeps the examples' line breaks and shows each option's default (unless its help already says it)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        hidden = action.default is None or action.default is False or action.default == argparse.SUPPRESS
+        if "default" in text or hidden or not action.option_strings:
+            return text
+        return f"{text} (default: %(default)s)" if text else "(default: %(default)s)"
+
+
+def _add_defaults_and_examples(parser: argparse.ArgumentParser, sub: argparse._SubParsersAction) -> None:
+    parser.formatter_class = _HelpFormatter
+    parser.epilog = "examples:\n  " + "\n  ".join(e.split("\n")[0] for e in EXAMPLES.values())
+    for name, subparser in sub.choices.items():
+        subparser.formatter_class = _HelpFormatter
+        if name in EXAMPLES:
+            subparser.epilog = "example:\n  " + EXAMPLES[name]
 
 
 def _train(args: argparse.Namespace) -> int:

@@ -186,7 +186,16 @@ ALGOS: dict[str, AlgoSpec] = {
     spec.name: spec
     for spec in (
         AlgoSpec("random", "random", ("baselines", "random.yml"), None, False, _random),
-        AlgoSpec("hand-coded", "hand-coded gait", ("baselines", "hand_coded.yml"), None, False, _hand_coded),
+        AlgoSpec(
+            "hand-coded",
+            "hand-coded gait",
+            ("baselines", "hand_coded.yml"),
+            None,
+            False,
+            _hand_coded,
+            # joint targets: control="position", as v0 and v1 default to (v2's pd actions have 34 entries)
+            env_ids=("HumanoidWalk-v0", "HumanoidWalkSlippery-v0", "HumanoidWalk-v1", "HumanoidWalkSlippery-v1"),
+        ),
         AlgoSpec(
             "balanced-gait",
             "balanced gait (SIMBICON-style, no aid)",
@@ -194,7 +203,8 @@ ALGOS: dict[str, AlgoSpec] = {
             None,
             False,
             _balanced_gait,
-            env_ids=("HumanoidWalk-v1", "HumanoidWalkSlippery-v1"),  # it needs v1's hip yaw and control="pd"
+            # it needs v1's body (hip yaw) and control="pd": v1 with its YAML's servo settings, or v2 as registered
+            env_ids=("HumanoidWalk-v1", "HumanoidWalkSlippery-v1", "HumanoidWalk-v2", "HumanoidWalkSlippery-v2"),
         ),
         AlgoSpec(
             "tree-q",
@@ -232,6 +242,17 @@ ALGOS: dict[str, AlgoSpec] = {
             True,
             _baselines_sb3("sac"),
             "stable_baselines3.SAC",
+            load_kwargs=(("buffer_size", 1),),
+        ),
+        AlgoSpec(
+            "tqc",
+            "TQC (sb3-contrib)",
+            ("baselines", "tqc.yml"),
+            None,
+            True,
+            _sb3_builder("sb3_contrib.TQC", "MlpPolicy"),
+            "sb3_contrib.TQC",
+            env_ids=("HumanoidWalk-v2", "HumanoidWalkSlippery-v2", "HumanoidWalkPerturbed-v2"),  # from scratch on v2
             load_kwargs=(("buffer_size", 1),),
         ),
         AlgoSpec(

@@ -19,6 +19,8 @@ if TYPE_CHECKING:
     from stable_baselines3.common.vec_env import VecEnv
 
 ENV_IDS: tuple[str, ...] = tuple(humanoid_walk_env.ENV_IDS)
+#: ``train``'s and ``enjoy``'s default: the newest id, whose defaults have no aid.
+LATEST_ENV_ID: str = humanoid_walk_env.LATEST_ENV_ID
 #: What ``compare`` runs by default: both grounds of v0, the paper's body (``--envs`` picks v1's).
 COMPARE_ENV_IDS: tuple[str, ...] = ("HumanoidWalk-v0", "HumanoidWalkSlippery-v0")
 VEC_ENVS = ("dummy", "subproc")

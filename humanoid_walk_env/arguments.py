@@ -2,9 +2,10 @@
 
 ``HumanoidWalkEnv`` takes a few grouped arguments (``task``, ``arena``, ``physics``, ``servos``, ``assist``) and
 still accepts every flat keyword it took before the groups existed (``ground_friction=0.1``, ``pd_kp=...``,
-``fall_penalty=...``), so ``gymnasium.make(id, **kwargs)`` and ``--env-kwargs`` keep working. A flat keyword and
-its group's mapping may not both set one value. Each bad argument raises ValueError naming it and what is
-allowed.
+``fall_penalty=...``), so ``gymnasium.make(id, **kwargs)`` and ``--env-kwargs`` keep working. Where a group's
+mapping and a flat keyword set the same value, the mapping wins: the flat keywords also carry an id's registered
+settings (a Slippery id's ``ground_friction``), which a group passed to ``gymnasium.make`` overrides. Each bad
+argument raises ValueError naming it and what is allowed.
 """
 
 from __future__ import annotations
@@ -81,9 +82,9 @@ def split_flat(flat: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
 
 
 def merged(name: str, value: Any, flat: Mapping[str, Any], defaults: Mapping[str, Any]) -> dict[str, Any]:
-    """A group's settings: its defaults, updated by the group's mapping ``value`` and the flat keywords.
+    """A group's settings: its defaults, updated by the flat keywords, then by the group's mapping ``value``.
 
-    :raises ValueError: not a mapping, an unknown key, or a key given both ways
+    :raises ValueError: not a mapping, or an unknown key
     """
     if value is None:
         value = {}
@@ -92,10 +93,7 @@ def merged(name: str, value: Any, flat: Mapping[str, Any], defaults: Mapping[str
     unknown = sorted(set(value) - set(defaults))
     if unknown:
         raise ValueError(f"{name}: unknown key(s) {unknown}; allowed: {sorted(defaults)}")
-    both = sorted(set(value) & set(flat))
-    if both:
-        raise ValueError(f"{name}: {both} given both in {name}= and as flat keywords: give each once")
-    return {**defaults, **value, **flat}
+    return {**defaults, **flat, **value}
 
 
 def assist_settings(value: Any, flat: Mapping[str, Any]) -> dict[str, float] | None:

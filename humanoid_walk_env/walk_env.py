@@ -11,7 +11,7 @@ import numpy as np
 from gymnasium import spaces
 
 from humanoid_walk_env.actuators import ACTUATORS, CONTROL_MODES, make_actuator  # noqa: F401  (CONTROL_MODES: here too)
-from humanoid_walk_env.arenas import Arena
+from humanoid_walk_env.arenas import Arena, RandomArena
 from humanoid_walk_env.arguments import (
     PHYSICS_DEFAULTS,
     RENDER_MODES,
@@ -65,14 +65,17 @@ class HumanoidWalkEnv(gym.Env):
     """
     ## Description
     A humanoid of 17 actuated hinges (the count of *Two Approaches for Learning Humanoid Walking*)
-    stands on a flat plane in the Bullet physics engine and is rewarded for moving its torso forward
-    along +x. Each leg has a hip (``hip_x``: abduction, ``hip_y``: flexion), a knee and an ankle
+    stands on a flat plane in the Bullet physics engine and is rewarded for walking forward along +x.
+    Start from ``gymnasium.make("HumanoidWalk-v2")``: v1's body, pd servos and a walking reward that
+    does not pay for falling forward; v0 and v1 are kept frozen for their published numbers.
+    Each leg has a hip (``hip_x``: abduction, ``hip_y``: flexion), a knee and an ankle
     (``ankle_y``: toe up/down, ``ankle_x``: roll); the waist bends forward (``abdomen_y``) and each
     arm has two shoulder hinges and an elbow. ``model=`` also selects pybullet_data's 21-hinge
     ``humanoid.xml`` (floor removed) or its 17-hinge ``humanoid_symmetric.xml``, which has no ankles.
     Two grounds are registered: ``HumanoidWalk-v0`` (friction 1.0) and ``HumanoidWalkSlippery-v0``
     (friction 0.1: the feet slide). ``HumanoidWalk-v1`` and ``HumanoidWalkSlippery-v1`` use the body
-    ``humanoid17_v1``, built to balance without the aid (see Version History). The physics runs at
+    ``humanoid17_v1``, built to balance without the aid; ``HumanoidWalk-v2`` and ``HumanoidWalkSlippery-v2``
+    give that body the defaults below (see Version History). The physics runs at
     240 Hz and the controller at 60 Hz.
 
     Joint signs: negative ``hip_y`` swings the foot forward; the knee's range is about -160 to -2
@@ -95,10 +98,10 @@ class HumanoidWalkEnv(gym.Env):
     | 12, 15 | right_shoulder2, left_shoulder2 | -85 .. 60, -60 .. 85 | 60 |
     | 13, 16 | right_elbow, left_elbow | -90 .. 50 | 40 |
 
-    With ``control="position"`` (default) an action is the joint targets normalised over each
+    With ``control="position"`` (v0's and v1's default) an action is the joint targets normalised over each
     joint's range, ``target = low + (a + 1) / 2 * (high - low)``, tracked by position motors whose
     force is bounded by the torque limit. With ``control="torque"`` an action is the joint torque
-    as a fraction of its limit. With ``control="pd"`` an action has ``2 * n_joints`` entries: the
+    as a fraction of its limit. With ``control="pd"`` (v2's default) an action has ``2 * n_joints`` entries: the
     normalised targets as in position control, then a torque offset per joint as a fraction of its
     limit (``action_names`` ``<joint>_offset``), added to joint PD servos of stiffness ``pd_kp`` and
     damping ``pd_kd`` that are recomputed at every physics step and solved implicitly, so stiff gains
@@ -125,14 +128,32 @@ class HumanoidWalkEnv(gym.Env):
     they are in ``info``.
 
     ## Rewards
+    The task (``tasks/``) decides reward and termination; ``info`` holds its every term.
+
+    **v2: the walking task** (``task="walking"``, ``tasks.WalkingTask``), in ``Humanoid-v5``'s manner:
+    ``reward = reward_tracking + reward_healthy - reward_energy - reward_fall`` where
+    - *reward_tracking*: ``speed_weight * (1 - |v - target_speed| / target_speed)``, v = dx/dt of the torso
+      (m/s). Below the target (1.0 m/s) it is forward progress, ``v / target_speed``; above it it falls off,
+      so a lunge earns no more than walking at the target. ``target_speed=None``: ``speed_weight * v``.
+    - *reward_healthy*: ``healthy_reward`` (1.0) for every step with the torso inside ``healthy_z_range``:
+      standing is worth as much as walking at the target's tracking, so walking doubles it.
+    - *reward_energy*: ``energy_weight * mechanical_power / (m g)`` (0.02; ``physics_rate_power=True``, so the
+      power is the mean over the physics steps, W over N: m/s). BalancedGait's walk (685 W) pays 0.03 a step,
+      uniform-random actions (the pd servos flailing at about 17 kW) about 0.9.
+    - *reward_fall*: ``fall_penalty`` (100) once, on the step the torso leaves ``healthy_z_range``: more than a
+      lunge earns (a fall of about 1 s earns at most 60 steps of tracking beyond standing).
+
+    With these defaults standing still for an episode returns about 1,000 and BalancedGait's walk 1,774
+    (17.0 m in 16.7 s, seed 0).
+
+    **v0, v1: the forward task** (the default ``task="forward"``, ``tasks.ForwardTask``, frozen):
     ``reward = forward_reward - ctrl_cost + healthy_reward - fall_penalty`` where
     - *forward_reward*: ``forward_reward_weight * dx / dt``, the torso's forward velocity along +x (m/s);
     - *ctrl_cost*: ``ctrl_cost_weight * sum(action ** 2)`` (0 by default);
     - *healthy_reward*: ``healthy_reward`` for every step with the torso inside ``healthy_z_range`` (0 by default);
     - *fall_penalty*: ``fall_penalty`` once, on the step the torso leaves ``healthy_z_range`` (a fall; 0 by
       default). With the defaults the reward pays for falling forward (a final lunge earns its dx/dt and
-      costs nothing): a fall penalty larger than a lunge's gain (about 1 m of forward reward per second of
-      falling: ~60) makes falling cost. ``docs/environment.md`` says what a v2 would set.
+      costs nothing): v2's walking task is the fix.
 
     ``info`` of every step and reset holds each term beside ``x_position``, ``y_position``,
     ``x_velocity``, ``torso_z``, ``left_foot_contact``, ``right_foot_contact``, ``mechanical_power``
@@ -166,7 +187,7 @@ class HumanoidWalkEnv(gym.Env):
     ``gymnasium.make("HumanoidWalk-v1", **kwargs)``. The env composes a body (``model``), an actuator
     (``control``, ``servos``), an arena (``arena``: the ground and what the world does to the body) and a task
     (``task``: reward and termination); the constructor takes them as a few groups, and every flat keyword of
-    v0/v1 still works and lands in its group (a flat keyword and its group's mapping may not both set a value):
+    v0/v1 still works and lands in its group (where both set a value, the group wins: ``arguments.py``):
 
     | argument | default | meaning (flat keywords) |
     |---|---|---|
@@ -210,6 +231,14 @@ class HumanoidWalkEnv(gym.Env):
     ``docs/balance_aid.md``).
 
     ## Version History
+    - v2: v1's body and physics, unchanged, with defaults a learner can use. ``control="pd"`` with the servo
+      gains tuned together with BalancedGait (``pd_servos.TUNED_KP``, ``TUNED_KD``): position control's stiff
+      motors threw the body when stepping started, and pd's torque offsets let a learner push off; the
+      walking task in place of dx/dt, which paid for falling forward (a learner from scratch learned to lunge);
+      ``physics_rate_power=True``, since the task's energy cost needs the power over the whole step (the
+      end-of-step sample undercounts it by a third). Everything else as v1, so ``balance_assist=False``: no
+      aid. Termination as v1. Also new, and the same on every version: the constructor's grouped arguments
+      (``task``, ``arena``, ...), with every flat keyword kept.
     - v1: the body ``humanoid17_v1`` (``assets/humanoid17_v1.xml``), still 17 hinges: flat box feet
       0.25 x 0.09 x 0.05 m with the ankle over the rear third; hip_x -25..+15 degrees (v0: +5);
       ankle_x about (1, 0, 0) (v0's oblique axis also yawed the foot); hip_z (yaw, +-30 degrees) in
@@ -244,7 +273,7 @@ class HumanoidWalkEnv(gym.Env):
         model: str = "humanoid17",
         control: str = "position",
         task: Task | str | Mapping[str, Any] | None = None,
-        arena: Arena | Mapping[str, Any] | None = None,
+        arena: Arena | str | Mapping[str, Any] | None = None,
         physics: Mapping[str, Any] | None = None,
         servos: Mapping[str, Any] | None = None,
         assist: bool | Mapping[str, float] | None = None,
@@ -655,24 +684,22 @@ _REBUILT_ON_UNPICKLE = frozenset(
 )
 
 
-def _arena_of(value: Arena | Mapping[str, Any] | None, flat: Mapping[str, Any]) -> Arena:
-    """The env's arena from its ``arena`` argument and the flat keywords (``ground_friction=...``)."""
+def _arena_of(value: Arena | str | Mapping[str, Any] | None, flat: Mapping[str, Any]) -> Arena:
+    """The env's arena from its ``arena`` argument and the flat keywords (``ground_friction=...``): an Arena or a
+    mapping overrides the flat keywords of the same settings (an id registers ``ground_friction`` flat).
+    ``"random"`` or ``{"kind": "random", ...}``: a ``RandomArena`` (its own options; no flat keywords)."""
     if isinstance(value, Arena):
-        # The id's registration passes ground_friction flat: agreeing values are fine, differing ones ambiguous.
-        checked = Arena.of(dict(flat))
-        differ = sorted(k for k in flat if getattr(checked, k) != getattr(value, k))
-        if differ:
-            raise ValueError(
-                f"arena: {differ} differ between the Arena passed as arena= and the keywords (or the id's "
-                "registration, e.g. a Slippery id's ground_friction): set them on the Arena, or use a mapping"
-            )
         return value
+    if value == "random" or (isinstance(value, Mapping) and value.get("kind") == "random"):
+        options = {k: v for k, v in value.items() if k != "kind"} if isinstance(value, Mapping) else {}
+        if flat:
+            raise ValueError(f"{sorted(flat)}: a random arena draws the ground itself; set its options in arena=")
+        return RandomArena.of(options)
+    if isinstance(value, Mapping) and value.get("kind", "fixed") == "fixed":
+        value = {k: v for k, v in value.items() if k != "kind"}
     if value is not None and not isinstance(value, Mapping):
         raise ValueError(f"arena must be an Arena, a mapping of {list(Arena.options)} or None, got {value!r}")
-    both = sorted(set(value or {}) & set(flat))
-    if both:
-        raise ValueError(f"arena: {both} given both in arena= and as flat keywords: give each once")
-    return Arena.of({**(value or {}), **flat})
+    return Arena.of({**flat, **(value or {})})
 
 
 def _finite_state(s: BodyState, obs: np.ndarray) -> bool:

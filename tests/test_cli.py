@@ -12,8 +12,10 @@ import subprocess
 import sys
 import time
 
+import gymnasium as gym
 import pytest
 
+import humanoid_walk_env
 from humanoid_walk_cli.algos import ALGOS
 from humanoid_walk_cli.parsing import UsageError, parse_key_values
 from humanoid_walk_env.metrics.gait_parameters import GAIT_WORDS
@@ -111,15 +113,19 @@ def test_aid_words_name_the_level() -> None:
 
 # --------------------------------------------------------------------------- train, enjoy
 def test_train_then_enjoy_a_saved_model(tmp_path: pathlib.Path) -> None:
-    trained = run_cli("train", "--algo", "tree-q", "-n", "120", "-f", "logs", "--eval-steps", "0", cwd=tmp_path)
+    trained = run_cli(
+        "train", "--algo", "tree-q", "--env", "HumanoidWalk-v0", "-n", "120", "-f", "logs", "--eval-steps", "0",
+        cwd=tmp_path,
+    )  # fmt: skip
     assert trained.returncode == 0, trained.stderr[-3000:]
     model = tmp_path / "logs" / "tree-q" / "HumanoidWalk-v0_1" / "HumanoidWalk-v0.zip"
     assert model.exists()
     assert str(model.relative_to(tmp_path)) in trained.stdout
     cycle = tmp_path / "cycle.png"
     enjoyed = run_cli(
-        "enjoy", "--algo", "tree-q", "-f", "logs", "--episodes", "2", "--gait-cycle", str(cycle), cwd=tmp_path
-    )
+        "enjoy", "--algo", "tree-q", "--env", "HumanoidWalk-v0", "-f", "logs", "--episodes", "2", "--gait-cycle",
+        str(cycle), cwd=tmp_path,
+    )  # fmt: skip
     assert enjoyed.returncode == 0, enjoyed.stderr[-3000:]
     lines = [line for line in enjoyed.stdout.splitlines() if line.startswith("episode ")]
     assert len(lines) == 2 and all("distance" in line and "m/s" in line for line in lines)
@@ -131,8 +137,8 @@ def test_train_then_enjoy_a_saved_model(tmp_path: pathlib.Path) -> None:
 @pytest.mark.parametrize("algo", ["hand-coded", "tree-q"])
 def test_train_on_two_subprocess_envs(tmp_path: pathlib.Path, algo: str) -> None:
     result = run_cli(
-        "train", "--algo", algo, "--n-envs", "2", "--vec-env", "subproc", "-n", "100", "--eval-steps", "50",
-        "-f", "logs", cwd=tmp_path,
+        "train", "--algo", algo, "--env", "HumanoidWalk-v0", "--n-envs", "2", "--vec-env", "subproc", "-n", "100",
+        "--eval-steps", "50", "-f", "logs", cwd=tmp_path,
     )  # fmt: skip
     assert result.returncode == 0, result.stderr[-3000:]
     run_dir = tmp_path / "logs" / algo / "HumanoidWalk-v0_1"
@@ -157,7 +163,7 @@ def test_enjoy_records_a_video_headless(tmp_path: pathlib.Path) -> None:
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "kill"])
 def test_ctrl_c_or_kill_keeps_the_model_and_says_where(tmp_path: pathlib.Path, sig: signal.Signals) -> None:
     process = subprocess.Popen(
-        [CLI, "train", "--algo", "tree-q", "-n", "1000000", "-f", "logs"],
+        [CLI, "train", "--algo", "tree-q", "--env", "HumanoidWalk-v0", "-n", "1000000", "-f", "logs"],
         cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint,
     )  # fmt: skip
     assert process.stdout is not None
@@ -262,11 +268,12 @@ def test_subpackages_keep_their_public_names():
 
 def test_enjoy_env_kwargs_override_the_trained_env(tmp_path: pathlib.Path) -> None:
     """``enjoy --env-kwargs`` (train's syntax) watches a run at another aid level or friction."""
-    trained = run_cli("train", "--algo", "hand-coded", "-n", "60", "-f", "logs", "--eval-steps", "0", cwd=tmp_path)
+    v0 = ("--env", "HumanoidWalk-v0")
+    trained = run_cli("train", "--algo", "hand-coded", *v0, "-n", "60", "-f", "logs", "--eval-steps", "0", cwd=tmp_path)
     assert trained.returncode == 0, trained.stderr[-3000:]
 
     def first_episode(*extra: str) -> str:
-        done = run_cli("enjoy", "--algo", "hand-coded", "-f", "logs", *extra, cwd=tmp_path)
+        done = run_cli("enjoy", "--algo", "hand-coded", *v0, "-f", "logs", *extra, cwd=tmp_path)
         assert done.returncode == 0, done.stderr[-3000:]
         aid = next(line for line in done.stdout.splitlines() if line.startswith("enjoy: hand-coded gait on"))
         return aid + " / " + next(line for line in done.stdout.splitlines() if line.startswith("episode 0"))
@@ -275,10 +282,26 @@ def test_enjoy_env_kwargs_override_the_trained_env(tmp_path: pathlib.Path) -> No
     assert "1000 steps (time limit)" in aided and "(aid kp 1500)" in aided  # the gait walks the episode
     unaided = first_episode("--env-kwargs", "balance_assist:false")
     assert "(fell)" in unaided and "(no aid)" in unaided  # without the aid it falls within about a second
-    bad = run_cli("enjoy", "--algo", "hand-coded", "-f", "logs", "--env-kwargs", "frction:0.1", cwd=tmp_path)
+    bad = run_cli("enjoy", "--algo", "hand-coded", *v0, "-f", "logs", "--env-kwargs", "frction:0.1", cwd=tmp_path)
     assert bad.returncode == 2 and "--env-kwargs: unknown key 'frction'" in bad.stderr
-    bad = run_cli("enjoy", "--algo", "hand-coded", "-f", "logs", "--env-kwargs", "friction:-1", cwd=tmp_path)
+    bad = run_cli("enjoy", "--algo", "hand-coded", *v0, "-f", "logs", "--env-kwargs", "friction:-1", cwd=tmp_path)
     assert bad.returncode == 2 and "error: --env-kwargs:" in bad.stderr and "Traceback" not in bad.stderr
+
+
+def test_train_and_enjoy_default_to_the_newest_id_with_no_aid(tmp_path: pathlib.Path) -> None:
+    from humanoid_walk_cli.__main__ import build_parser
+
+    parser = build_parser()
+    for command in ("train", "enjoy"):
+        env_id = parser.parse_args([command, "--algo", "random"]).env
+        assert env_id == humanoid_walk_env.LATEST_ENV_ID != "HumanoidWalk-v0"
+        assert not gym.make(env_id).unwrapped.balance_assist
+    # --help shows the defaults and an example
+    help_text = parser._subparsers._group_actions[0].choices["train"].format_help()
+    assert f"(default: {humanoid_walk_env.LATEST_ENV_ID})" in help_text and "example:" in help_text
+    trained = run_cli("train", "--algo", "random", "-n", "40", "-f", "logs", "--eval-steps", "20", cwd=tmp_path)
+    assert trained.returncode == 0, trained.stderr[-3000:]
+    assert f"on {humanoid_walk_env.LATEST_ENV_ID} (no aid)" in trained.stdout
 
 
 def test_demo_and_quick_are_exclusive_presets(tmp_path: pathlib.Path) -> None:

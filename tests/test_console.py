@@ -81,8 +81,10 @@ def test_cli_commands_print_no_c_chatter_and_no_v0_notice(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""), MPLBACKEND="Agg")
     cli = [sys.executable, "-m", "humanoid_walk_cli"]
     commands = [
-        [*cli, "train", "--algo", "hand-coded", "-n", "60", "-f", "logs", "--eval-steps", "0"],
-        [*cli, "enjoy", "--algo", "hand-coded", "-f", "logs", "--video", str(tmp_path / "walk.gif")],
+        [*cli, "train", "--algo", "hand-coded", "--env", "HumanoidWalk-v0", "-n", "60", "-f", "logs", "--eval-steps",
+         "0"],
+        [*cli, "enjoy", "--algo", "hand-coded", "--env", "HumanoidWalk-v0", "-f", "logs", "--video",
+         str(tmp_path / "walk.gif")],
         [*cli, "compare", "--algos", "random", "--envs", "HumanoidWalk-v0", "--seeds", "1", "-n", "60",
          "--eval-steps", "30", "--interval", "0.5", "-j", "1", "-o", "cmp", "--ladder-levels", "none"],
     ]  # fmt: skip

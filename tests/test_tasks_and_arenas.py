@@ -41,17 +41,19 @@ def test_grouped_arguments_mean_what_the_flat_keywords_mean():
     c = _rollout(HumanoidWalkEnv(model="humanoid17_v1", **grouped))
     np.testing.assert_array_equal(a, b)
     np.testing.assert_array_equal(a, c)
-    # An Arena instance whose friction differs from the id's registered one is ambiguous: refused, named.
-    with pytest.raises(ValueError, match="ground_friction"):
-        gym.make("HumanoidWalkSlippery-v1", arena=Arena(ground_slope=2.0))
+    # A group wins over the flat keywords of the same settings, the id's registered ones included.
+    assert gym.make("HumanoidWalkSlippery-v1", arena=Arena(ground_slope=2.0)).unwrapped.ground_friction == 1.0
+    assert gym.make("HumanoidWalkSlippery-v1", arena={"ground_slope": 2.0}).unwrapped.ground_friction == 0.1
+    env = gym.make("HumanoidWalk-v1", physics={"frame_skip": 2}, frame_skip=3).unwrapped
+    assert env.dt == 2 / 240
 
 
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
         ({"ground_fricton": 0.5}, "unknown argument 'ground_fricton'"),
-        ({"arena": {"ground_friction": 0.5}, "ground_friction": 0.5}, "given both"),
-        ({"physics": {"frame_skip": 2}, "frame_skip": 2}, "given both"),
+        ({"arena": {"ground_friction": -0.5}}, "ground_friction"),
+        ({"arena": {"gravity": 1.0}}, "arena: unknown option"),
         ({"physics": {"frameskip": 2}}, "physics: unknown key"),
         ({"task": "running"}, "task must be one of"),
         ({"task": {"target_sped": 1.0}}, "unknown argument"),

@@ -118,3 +118,31 @@ HumanoidWalk-v1-residual-ramp:
   <<: *residual
   callback:
     - baselines.residual_schedule.ResidualScaleSchedule: {start: 0.05, end: 0.15, fraction: 0.5}
+
+# From scratch on v2 (no controller, no demonstrations, no aid; v2's defaults: pd servos with the tuned gains, the
+# walking task): `humanoid-walk train --algo ppo --env HumanoidWalk-v2 --yaml-entry HumanoidWalk-v2-scratch`.
+# rl-zoo3's settings for the Bullet humanoids, scaled to a 2-core machine: VecNormalize on observations and
+# rewards, 4 envs of 512 steps (2,048 per update), 10 epochs of batch 256, gamma 0.99, GAE 0.95, [256, 256],
+# log_std_init -1 (an initial std of 0.37 on normalised joint targets: uniform-random targets make the pd servos
+# flail at about 17 kW). Measured in docs/from_scratch.md.
+HumanoidWalk-v2-scratch: &scratch
+  n_timesteps: !!float 1e6
+  policy: 'MlpPolicy'
+  n_envs: 4
+  normalize: {norm_obs: true, norm_reward: true}
+  n_steps: 512
+  batch_size: 256
+  n_epochs: 10
+  learning_rate: !!float 3e-4
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  max_grad_norm: 0.5
+  policy_kwargs:
+    net_arch: [256, 256]
+    log_std_init: -1.0
+
+HumanoidWalk-v2: *scratch
+
+HumanoidWalkSlippery-v2: *scratch

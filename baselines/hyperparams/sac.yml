@@ -65,3 +65,29 @@ HumanoidWalkSlippery-v1-residual:
         scale: 0.15
         smoothing: 0.0
         reward: {target_speed: 0.8, fall_penalty: 5.0, energy_weight: 0.0}
+
+# From scratch on v2 (no controller, no demonstrations, no aid; v2's defaults): `humanoid-walk train --algo sac
+# --env HumanoidWalk-v2 --yaml-entry HumanoidWalk-v2-scratch`. rl-zoo3's SAC settings for the Bullet humanoids
+# (buffer 1M, batch 256, gamma 0.99, tau 0.02, one gradient step per env step, 10,000 random steps first,
+# [400, 300]) on one env; VecNormalize on the observations. Measured in docs/from_scratch.md.
+HumanoidWalk-v2-scratch: &scratch
+  n_timesteps: !!float 3e5
+  policy: 'MlpPolicy'
+  n_envs: 1
+  normalize: {norm_obs: true, norm_reward: false}
+  buffer_size: 1000000
+  learning_starts: 10000
+  batch_size: 256
+  learning_rate: !!float 7.3e-4
+  gamma: 0.99
+  tau: 0.02
+  train_freq: 1
+  gradient_steps: 1
+  ent_coef: auto
+  policy_kwargs:
+    net_arch: [400, 300]
+    log_std_init: -3.0
+
+HumanoidWalk-v2: *scratch
+
+HumanoidWalkSlippery-v2: *scratch

@@ -55,10 +55,15 @@ class FrictionScheduleHook:
     ) -> None:  # fmt: skip
         self._client = client
         self._ground = ground_id
-        self.initial = float(initial)
-        self._changes = {round(t * physics_hz): float(f) for t, f in schedule}
+        self._hz = physics_hz
+        self.set_schedule(initial, schedule)
         #: The ground's friction now.
         self.friction = self.initial
+
+    def set_schedule(self, initial: float, schedule: Sequence[tuple[float, float]]) -> None:
+        """The starting friction and the changes from the next reset on (a randomising arena draws new ones)."""
+        self.initial = float(initial)
+        self._changes = {round(t * self._hz): float(f) for t, f in schedule}
 
     def reset(self, env: Any = None) -> None:
         """A new episode: the starting friction."""

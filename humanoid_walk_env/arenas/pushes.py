@@ -66,12 +66,8 @@ class PushHook:
     """
 
     def __init__(self, client: BulletClient, body_id: int, pushes: Sequence[Push], physics_hz: float) -> None:
-        self.pushes = tuple(pushes)
-        # Physics-step windows [first, last): a push lasts at least one physics step.
-        self._windows = []
-        for p in self.pushes:
-            first = round(p.time_s * physics_hz)
-            self._windows.append((first, first + max(1, round(p.duration_s * physics_hz)), p.force))
+        self._hz = physics_hz
+        self.set_pushes(pushes)
         cid = client._client
         n_links = client.getNumJoints(body_id)
         self._masses = np.array([client.getDynamicsInfo(body_id, j)[0] for j in range(-1, n_links)])
@@ -81,6 +77,15 @@ class PushHook:
         self._apply = functools.partial(pybullet.applyExternalForce, body_id, -1, physicsClientId=cid)
         self._sum = [0.0, 0.0, 0.0]
         self._count = 0
+
+    def set_pushes(self, pushes: Sequence[Push]) -> None:
+        """The pushes from the next reset on (a randomising arena draws new ones every episode)."""
+        self.pushes = tuple(pushes)
+        # Physics-step windows [first, last): a push lasts at least one physics step.
+        self._windows = []
+        for p in self.pushes:
+            first = round(p.time_s * self._hz)
+            self._windows.append((first, first + max(1, round(p.duration_s * self._hz)), p.force))
 
     def reset(self, env: Any = None) -> None:
         """A new episode: no force yet."""

@@ -48,10 +48,7 @@ def make_task(value: Task | str | Mapping[str, Any] | None, flat: Mapping[str, A
     if kind not in TASKS:
         raise ValueError(f"task must be one of {list(TASKS)}, got {kind!r}")
     cls = TASKS[kind]
-    both = sorted(set(kwargs) & set(flat))
-    if both:
-        raise ValueError(f"{both} given both in task= and as keywords: give each once")
-    kwargs.update(flat)
+    kwargs = {**flat, **kwargs}  # the mapping wins, as for every group (``arguments.py``)
     unknown = sorted(set(kwargs) - set(cls.options))
     if unknown:
         raise ValueError(f"task {kind!r}: unknown argument(s) {unknown}; allowed: {list(cls.options)}")

@@ -55,7 +55,7 @@ class WalkingTask(Task):
         speed_weight: float = 1.0,
         healthy_reward: float = 1.0,
         fall_penalty: float = 100.0,
-        energy_weight: float = 0.1,
+        energy_weight: float = 0.02,
         healthy_z_range: Any = (0.8, 2.0),
         terminate_when_unhealthy: bool = True,
     ) -> None:
