@@ -132,7 +132,7 @@ def test_a_delay_holds_the_start_pose_in_position_and_pd_control() -> None:
         ({"control_delay": -1}, r"control_delay must be an integer >= 0"),
         ({"control_delay": 0.5}, r"control_delay must be an integer"),
         ({"sensors": {"nois": 0.1}}, r"sensors: unknown key\(s\) \['nois'\]"),
-        ({"sensors": {"delay": 1}, "control_delay": 1}, r"given both in sensors= and as flat keywords"),
+        ({"sensors": {"delay": 3}, "control_delay": 1}, r"control_delay must be an integer in \[0, 2\]"),  # group wins
     ],
 )
 def test_bad_sensor_options_are_named(kwargs: dict, message: str) -> None:
