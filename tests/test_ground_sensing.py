@@ -3,9 +3,6 @@ slippery ground within the first step and not on the nominal one, and bad settin
 
 from __future__ import annotations
 
-import ast
-import pathlib
-
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -16,28 +13,72 @@ from baselines import ground_sensing as gs
 from baselines.balanced_gait import ICE_GAINS, SLIPPERY_GAINS, STATE_SIZE
 from baselines.gait_state import GAIT_ROWS
 
-HIDDEN = ("ground_friction", "foot_friction")
+#: What tells the simulator's friction: the env's attributes, its arena (friction and its schedule) and the
+#: arena's hooks in the world. Read while the controller is built or acts, each raises.
+FRICTION = ("ground_friction", "foot_friction", "arena", "_world")
+#: ... and, while it acts, the simulator itself (a controller could ask PyBullet for the ground's dynamics).
+SIMULATOR = ("body", "_sim")
 
 
-class NoGroundReadings(gym.Wrapper):
-    """What a robot can read: reading the simulator's friction through this wrapper raises."""
+class SimulatorRead(RuntimeError):
+    """The controller read what no robot can read."""
 
-    @property
-    def ground_friction(self):
-        raise RuntimeError("ground_friction is the simulator's: no robot reads it")
 
-    @property
-    def foot_friction(self):
-        raise RuntimeError("foot_friction is the simulator's: no robot reads it")
+class _Trap:
+    """An attribute of the env that raises while the trap is armed for it, and behaves normally otherwise (the env
+    itself reads its arena and world when it steps)."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+    def __get__(self, obj, owner=None):
+        if obj is None:
+            return self
+        if self.name in obj.__dict__.get("_armed", ()):
+            raise SimulatorRead(f"the controller read env.{self.name}: the simulator's, no robot reads it")
+        try:
+            return obj.__dict__["_trapped_" + self.name]
+        except KeyError:
+            raise AttributeError(self.name) from None
+
+    def __set__(self, obj, value) -> None:
+        obj.__dict__["_trapped_" + self.name] = value
+
+
+def _trapped_env(**env_kwargs) -> gym.Env:
+    """HumanoidWalk-v1 whose friction (and simulator) attributes raise when read while armed."""
+    env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs(), **env_kwargs)
+    base = env.unwrapped
+    names = (*FRICTION, *SIMULATOR)
+    kept = {n: base.__dict__.pop(n) for n in names if n in base.__dict__}
+    base.__class__ = type("Trapped" + type(base).__name__, (type(base),), {n: _Trap(n) for n in names})
+    for name, value in kept.items():
+        setattr(base, name, value)
+    return env
+
+
+class _Armed:
+    """Arms the env's traps for these names while the controller runs."""
+
+    def __init__(self, env: gym.Env, names) -> None:
+        self.base, self.names = env.unwrapped, tuple(names)
+
+    def __enter__(self):
+        self.base.__dict__["_armed"] = self.names
+
+    def __exit__(self, *exc):
+        self.base.__dict__["_armed"] = ()
 
 
 def _run(env_kwargs: dict, seconds: float, **gait_kwargs) -> tuple[np.ndarray, list[np.ndarray]]:
-    env = NoGroundReadings(gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs(), **env_kwargs))
-    gait = BalancedGait(env, **gait_kwargs)
+    env = _trapped_env(**env_kwargs)
+    with _Armed(env, FRICTION):
+        gait = BalancedGait(env, **gait_kwargs)
     obs, _ = env.reset(seed=0)
     state, start, actions = None, np.array([True]), []
     for _ in range(round(seconds / gait.dt)):
-        action, state = gait.predict(obs, state, episode_start=start)
+        with _Armed(env, (*FRICTION, *SIMULATOR)):
+            action, state = gait.predict(obs, state, episode_start=start)
         start = np.array([False])
         actions.append(action)
         obs, _, terminated, _, _ = env.step(action)
@@ -46,23 +87,40 @@ def _run(env_kwargs: dict, seconds: float, **gait_kwargs) -> tuple[np.ndarray, l
     return state, actions
 
 
+def test_the_trap_catches_a_friction_read_and_leaves_the_env_working():
+    env = _trapped_env(friction_schedule=[[0.0, 0.1]])
+    with _Armed(env, FRICTION), pytest.raises(SimulatorRead, match="ground_friction"):
+        _ = env.get_wrapper_attr("ground_friction")
+    with _Armed(env, FRICTION), pytest.raises(SimulatorRead, match="arena"):
+        _ = env.unwrapped.arena.ground_friction
+    with _Armed(env, SIMULATOR), pytest.raises(SimulatorRead, match="_sim"):
+        _ = env.unwrapped._sim
+
+    class Peeking(BalancedGait):
+        """A controller that is told the ground: what the trap is for."""
+
+        def predict(self, observation, state=None, episode_start=None, deterministic=True):
+            _ = self.env_friction()
+            return super().predict(observation, state, episode_start, deterministic)
+
+    peeking = Peeking(env)
+    peeking.env_friction = lambda: env.unwrapped.ground_friction
+    obs, _ = env.reset(seed=0)
+    with _Armed(env, (*FRICTION, *SIMULATOR)), pytest.raises(SimulatorRead):
+        peeking.predict(obs)
+    assert env.unwrapped.ground_friction == 1.0  # disarmed, the env reads its own arena as before
+    env.step(peeking.predict(obs)[0])
+    env.close()
+
+
 def test_it_builds_and_acts_where_the_friction_cannot_be_read():
-    with pytest.raises(RuntimeError, match="no robot"):
-        NoGroundReadings(gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())).get_wrapper_attr("ground_friction")
-    state, actions = _run({}, 0.2)
-    assert state.shape == (1, STATE_SIZE) and len(actions) == 12
-    # Told gains act the same behind the wrapper (gains given: no law, the law's rows stay zero).
+    """Built and run with the env's friction, arena, world and simulator trapped: it senses, it is never told."""
+    state, actions = _run({"friction_schedule": [[0.0, 0.1]]}, 1.0)
+    assert state.shape == (1, STATE_SIZE) and len(actions) == 60
+    assert state[0, GAIT_ROWS + gs.FIRES] == 1.0  # and it found the ice anyway
+    # Told gains act the same behind the traps (gains given: no law, the law's rows stay zero).
     told_state, _ = _run({}, 0.2, gains=SLIPPERY_GAINS)
     assert not told_state[0, GAIT_ROWS:].any()
-
-
-def test_its_source_reads_no_friction_of_the_simulator():
-    """No string constant naming the friction and no attribute read of it in BalancedGait or its law."""
-    for module in ("balanced_gait.py", "ground_sensing.py"):
-        tree = ast.parse((pathlib.Path(gs.__file__).parent / module).read_text())
-        for node in ast.walk(tree):
-            assert not (isinstance(node, ast.Constant) and node.value in HIDDEN), (module, node.lineno)
-            assert not (isinstance(node, ast.Attribute) and node.attr in HIDDEN), (module, node.lineno)
 
 
 def test_the_law_fires_in_the_first_step_on_ice_and_not_on_the_nominal_ground():
