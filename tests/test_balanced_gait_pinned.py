@@ -1,9 +1,16 @@
 """BalancedGait's default behaviour is pinned: learners are trained over it, so a refactor (or a new option left
-at its default) must not move a single action. Measured on main at 020897a."""
+at its default) must not move a single action. Measured on main at 020897a.
+
+Bit for bit only on the platform the figures were pinned on (the same numpy, PyBullet, Python and machine): another
+build of either may round a float differently with no bug, and a walk amplifies that. Elsewhere the figures must
+agree within a tolerance that a behaviour change (a gain, a law firing) exceeds by far."""
 
 from __future__ import annotations
 
 import hashlib
+import importlib.metadata
+import platform
+import sys
 
 import gymnasium as gym
 import numpy as np
@@ -16,11 +23,24 @@ from baselines import BalancedGait
 PINNED_SHA256 = "a30d529a31700f43f81d0fc5e1c50ef05a28749867110eae8f5edc8287ad168c"
 PINNED_SUM, PINNED_ABS_SUM = 1225.883759829961, 1687.885713149135
 PINNED_X, PINNED_Y = 4.228407795489012, -0.011854299458256142
+#: Where they were pinned.
+PINNED_ON = {"numpy": "2.4.6", "pybullet": "3.2.7", "python": "3.11", "machine": "x86_64", "system": "Linux"}
 
 
-def test_default_actions_over_300_control_steps_are_pinned():
+def this_platform() -> dict[str, str]:
+    return {
+        "numpy": np.__version__,
+        "pybullet": importlib.metadata.version("pybullet"),
+        "python": f"{sys.version_info.major}.{sys.version_info.minor}",
+        "machine": platform.machine(),
+        "system": platform.system(),
+    }
+
+
+def _default_walk(**gait_kwargs) -> tuple[np.ndarray, dict]:
+    """300 control steps of the defaults on seed 0: the actions (float32) and the last info."""
     env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())
-    gait = BalancedGait(env)
+    gait = BalancedGait(env, **gait_kwargs)
     obs, info = env.reset(seed=0)
     state, start, actions = None, np.array([True]), []
     for _ in range(300):
@@ -30,7 +50,23 @@ def test_default_actions_over_300_control_steps_are_pinned():
         obs, _, terminated, _, info = env.step(action)
         assert not terminated
     env.close()
-    a = np.array(actions)
+    return np.array(actions), info
+
+
+def test_default_actions_over_300_control_steps_agree_within_a_tolerance():
+    """On any platform: the walk ends within 1 cm of the pinned place and the actions' sums agree to 0.1%.
+    Measured: the slippery gains instead of the defaults end 1.8 m short; the placement gains c_d or c_v, or the
+    torso gain k_torso, 5% higher end 6-15 cm short (and 1.6-4.4 cm aside), k_torso's sum 1.4% off."""
+    a, info = _default_walk()
+    assert float(a.astype(np.float64).sum()) == pytest.approx(PINNED_SUM, rel=1e-3)
+    assert float(np.abs(a.astype(np.float64)).sum()) == pytest.approx(PINNED_ABS_SUM, rel=1e-3)
+    assert info["x_position"] == pytest.approx(PINNED_X, abs=0.01)
+    assert info["y_position"] == pytest.approx(PINNED_Y, abs=0.01)
+
+
+@pytest.mark.skipif(this_platform() != PINNED_ON, reason=f"bit for bit only on {PINNED_ON}")
+def test_default_actions_over_300_control_steps_are_pinned_bit_for_bit():
+    a, info = _default_walk()
     # The figures first (they say how far it drifted), then the bits.
     assert float(a.astype(np.float64).sum()) == pytest.approx(PINNED_SUM, abs=1e-9)
     assert float(np.abs(a.astype(np.float64)).sum()) == pytest.approx(PINNED_ABS_SUM, abs=1e-9)
