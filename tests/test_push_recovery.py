@@ -94,3 +94,22 @@ def test_the_robustness_lab_builds_it_from_hyperparams():
     env.close()
     with pytest.raises(UsageError, match="--hyperparams: tree-q is loaded from its run"):
         agent_source("tree-q", "HumanoidWalk-v1", "logs", 0, {}, 0, None, hyperparams)
+
+
+@pytest.mark.parametrize("seed", [20, 21])
+def test_it_acts_on_every_large_sideways_push_and_never_before_it(seed):
+    """Beyond the one push above (tuning seed 0): 40 N s to either side on seeds no tuning used. The actions are
+    the plain controller's bit for bit until the push, and the recovery takes over within 0.5 s of it (a 40 N s
+    push moves the 41 kg body by about 1 m/s sideways, past the 0.8 m/s trigger). Survival is not claimed here:
+    on these seeds, at 30-40 N s and phases 0 and 0.5, it survived 8 of 16 pushes against the plain controller's
+    9 (docs/robustness.md)."""
+    push_time = 5.2
+    start = round(push_time / (1 / 60))
+    for force in ((0.0, 200.0), (0.0, -200.0)):
+        pushes = [[push_time, force[0], force[1], 0.0, 0.2]]
+        plain, _, t_plain = _run(None, seed, push_time + 0.5, pushes)
+        with_recovery, _, t = _run(True, seed, push_time + 0.5, pushes)
+        n = min(len(plain), len(with_recovery))
+        assert n > start + 20, (t_plain, t)  # both still up half a second after the push began
+        assert plain[:start].tobytes() == with_recovery[:start].tobytes()  # nothing before the push
+        assert not np.array_equal(plain[start:n], with_recovery[start:n]), force  # it acts on the push
