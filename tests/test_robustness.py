@@ -63,7 +63,7 @@ def test_the_command_on_a_tiny_protocol_writes_its_tables_and_plot(tmp_path):
     md = (out / "robustness.md").read_text()
     assert "| push direction | 20 N s | largest survived every time | largest survived once |" in md
     assert "| left | 1/1 | 20 N s | 20 N s |" in md  # BalancedGait survives 20 N s to the left here
-    assert "friction 0.1 from the start (not told)" in md and "| goal (issue 19) | measured | |" in md
+    assert "friction 0.1 from the start (not told)" in md and "| goal | measured | |" in md
     assert (out / "robustness.png").stat().st_size > 10_000
     assert "robustness: balanced-gait: onto ice" in result.stdout
 

@@ -1,5 +1,5 @@
 """The protocol's outputs: ``robustness.md`` (survival tables, the largest impulse survived per direction, the
-grounds, the issue's goals), ``robustness.csv`` (one row per episode) and ``robustness.png``."""
+grounds, the goals met or missed), ``robustness.csv`` (one row per episode) and ``robustness.png``."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import numpy as np
 from humanoid_walk_cli.robustness.protocol import Protocol
 from humanoid_walk_cli.robustness.runner import TrialResult, by_test
 
-#: The issue's goals (no aid, v1): these impulses survived, these grounds walked.
+#: The robustness goals (no aid, v1): these impulses survived, these grounds walked.
 GOAL_IMPULSE = 40.0
 GOAL_SLOPES = (-5.0, 5.0)
 GOAL_SLOPE_DISTANCE = 10.0
@@ -54,7 +54,7 @@ def largest_survived(pushes: Sequence[TrialResult], direction: str, every: bool)
 
 
 def goals(results: Sequence[TrialResult], protocol: Protocol) -> list[tuple[str, str, str]]:
-    """The issue's goals for one agent: (goal, measured, "met"/"missed"/"not in this protocol")."""
+    """The robustness goals for one agent: (goal, measured, "met"/"missed"/"not in this protocol")."""
     pushes = [r for r in by_test(results, "push") if r.trial.impulse == GOAL_IMPULSE]
     ice = by_test(results, "ice")
     slopes = [r for r in by_test(results, "slope") if r.trial.slope in GOAL_SLOPES]
@@ -155,7 +155,7 @@ def robustness_markdown(
                     f"| {_mean([r.final_speed for r in group])} |"
                 )
             lines.append("")
-        lines.append("| goal (issue 19) | measured | |")
+        lines.append("| goal | measured | |")
         lines.append("|---|---|---|")
         lines += [f"| {g} | {m} | {v} |" for g, m, v in goals(runs, p)]
         lines.append("")
