@@ -265,6 +265,16 @@ ALGOS: dict[str, AlgoSpec] = {
             _sb3_builder("tree_agents.NNDelayedQ", "NNDelayedQPolicy", {"walking_metrics": False}),
             "tree_agents.NNDelayedQ",
         ),
+        AlgoSpec(
+            "dagger",
+            "DAgger student (no controller at run time)",
+            ("tree_agents", "dagger.yml"),
+            None,
+            True,
+            _sb3_builder("tree_agents.dagger.DAgger", "MlpPolicy"),
+            "tree_agents.dagger.DAgger",
+            env_ids=("HumanoidWalk-v1", "HumanoidWalkSlippery-v1"),  # its teachers act in v1 with control="pd"
+        ),
     )
 }
 

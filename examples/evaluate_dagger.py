@@ -1,0 +1,98 @@
+"""A DAgger student alone beside its teacher on the same reset seeds (default: the first 10 held-out seeds), no aid.
+
+The student (a DAgger or PPO model zip) acts on the env's own observation with no controller anywhere in the loop;
+the teacher is BalancedGait or a residual walker (``tree_agents.dagger.make_teacher``). Per agent: distance per
+episode, falls, episode lengths, the gait lab's word, cadence, step length, step-length symmetry index and the
+left/right duty factors, and the student's share of the teacher's distance.
+
+    python examples/evaluate_dagger.py runs/bg/best.zip --teacher balanced-gait
+    python examples/evaluate_dagger.py runs/res/best.zip --teacher pretrained/ppo/HumanoidWalk-v1_2
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import humanoid_walk_env  # noqa: F401  (registers the ids)
+from baselines import BalancedGait
+from humanoid_walk_env.metrics import WalkingMetrics
+from humanoid_walk_env.seeds import held_out_seeds
+
+
+def play(act: Any, env: gym.Env, seed: int, stateful: bool) -> Any:
+    """One greedy episode of ``act`` (a model or a controller); its EpisodeRecord."""
+    base = env.unwrapped
+    metrics = WalkingMetrics(base.dt, base.total_mass)
+    obs, info = env.reset(seed=seed)
+    metrics.start([info])
+    state, start = None, np.ones(1, dtype=bool)
+    while True:
+        action, state = act.predict(obs, state=state if stateful else None, episode_start=start, deterministic=True)
+        start = np.zeros(1, dtype=bool)
+        obs, _, terminated, truncated, info = env.step(action)
+        _, ended = metrics.update(
+            [{**info, "TimeLimit.truncated": truncated and not terminated}], [terminated or truncated]
+        )
+        if ended:
+            return ended[0]
+
+
+def summary(records: list) -> dict[str, Any]:
+    gaits = [r.gait for r in records if r.gait is not None]
+
+    def values(name: str) -> list[float]:
+        return [float(getattr(g, name)) for g in gaits if getattr(g, name) is not None]
+
+    return {
+        "distances": [round(r.distance, 2) for r in records],
+        "mean_distance": float(np.mean([r.distance for r in records])),
+        "falls": int(sum(r.fell for r in records)),
+        "lengths": [int(r.length) for r in records],
+        "gaits": sorted({g.gait for g in gaits}),
+        **{name: float(np.mean(v)) if (v := values(name)) else None
+           for name in ("cadence", "step_length", "step_length_si", "duty_factor_left", "duty_factor_right")},
+    }  # fmt: skip
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("students", nargs="+", help="model zips (DAgger, or PPO fine-tuned from a student)")
+    parser.add_argument("--teacher", default="balanced-gait", help="balanced-gait, or a residual run folder")
+    parser.add_argument("--seeds", type=int, nargs="+", default=held_out_seeds(10))
+    parser.add_argument("--env", default="HumanoidWalk-v1")
+    parser.add_argument("--json", help="write the figures here too")
+    args = parser.parse_args()
+    from stable_baselines3 import PPO
+
+    from tree_agents.dagger import DAgger, make_teacher
+
+    env = gym.make(args.env, **BalancedGait.env_kwargs())
+    spec = "balanced-gait" if args.teacher == "balanced-gait" else {"residual": {"folder": args.teacher}}
+    out: dict[str, Any] = {"seeds": args.seeds, "env": args.env, "aid": "no aid"}
+    start = time.perf_counter()
+    teacher = make_teacher(spec, env)
+    out["teacher"] = {"name": args.teacher, **summary([play(teacher, env, s, True) for s in args.seeds])}
+    for path in args.students:
+        try:
+            model = DAgger.load(path, device="cpu")
+        except (KeyError, ValueError, TypeError):
+            model = PPO.load(path, device="cpu")
+        figures = summary([play(model, env, s, False) for s in args.seeds])
+        figures["share_of_teacher"] = figures["mean_distance"] / out["teacher"]["mean_distance"]
+        out[path] = figures
+    out["wall_s"] = time.perf_counter() - start
+    text = json.dumps(out, indent=1)
+    print(text)
+    if args.json:
+        with open(args.json, "w") as stream:
+            stream.write(text)
+
+
+if __name__ == "__main__":
+    main()
