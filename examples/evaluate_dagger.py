@@ -62,7 +62,7 @@ def summary(records: list) -> dict[str, Any]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("students", nargs="+", help="model zips (DAgger, or PPO fine-tuned from a student)")
+    parser.add_argument("students", nargs="*", help="model zips (DAgger, or PPO fine-tuned from a student)")
     parser.add_argument("--teacher", default="balanced-gait", help="balanced-gait, or a residual run folder")
     parser.add_argument("--seeds", type=int, nargs="+", default=held_out_seeds(10))
     parser.add_argument("--env", default="HumanoidWalk-v1")
