@@ -49,15 +49,21 @@ def summary(records: list) -> dict[str, Any]:
     def values(name: str) -> list[float]:
         return [float(getattr(g, name)) for g in gaits if getattr(g, name) is not None]
 
-    return {
+    def si(r: Any) -> float | None:
+        value = None if r.gait is None else r.gait.step_length_si
+        return None if value is None else round(float(value), 1)
+
+    figures: dict[str, Any] = {
         "distances": [round(r.distance, 2) for r in records],
         "mean_distance": float(np.mean([r.distance for r in records])),
         "falls": int(sum(r.fell for r in records)),
         "lengths": [int(r.length) for r in records],
-        "gaits": sorted({g.gait for g in gaits}),
-        **{name: float(np.mean(v)) if (v := values(name)) else None
-           for name in ("cadence", "step_length", "step_length_si", "duty_factor_left", "duty_factor_right")},
-    }  # fmt: skip
+        "gaits": [r.gait.gait if r.gait is not None else "n/a" for r in records],
+        "step_length_si_each": [si(r) for r in records],
+    }
+    for name in ("cadence", "step_length", "step_length_si", "duty_factor_left", "duty_factor_right"):
+        figures[name] = float(np.mean(values(name))) if values(name) else None
+    return figures
 
 
 def main() -> None:
