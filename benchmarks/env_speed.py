@@ -11,7 +11,11 @@ times each loop by this process's CPU time instead of the wall clock: on a machi
 share, the wall clock also counts the time the process waited for a core (under a load of 15 on 2 cores
 the wall-clock ratios swung from 0.56 to 1.95 between rows of one run).
 
-    python benchmarks/env_speed.py [--steps 3000] [--repeats 3] [--clock wall|process]
+Each env row is compared with a bare loop of the same PyBullet work: the env's default counts the foot contacts
+after every physics step, so its bare loop steps one physics step per call and reads the contacts after each;
+with ``physics_rate_contacts=False`` both take a control step in one call and read the contacts once.
+
+    python benchmarks/env_speed.py [--steps 3000] [--repeats 3] [--clock wall|process] [--env HumanoidWalk-v1]
 """
 
 from __future__ import annotations
@@ -32,14 +36,21 @@ _clock = time.perf_counter
 
 
 def bare_loop_rate(
-    control: str, steps: int, frame_skip: int = 4, physics_hz: float = 240.0, env_id: str = "HumanoidWalk-v0"
+    control: str, steps: int, frame_skip: int = 4, physics_hz: float = 240.0, env_id: str = "HumanoidWalk-v0",
+    physics_rate_contacts: bool = False,
 ) -> float:
+    """The bare loop of one control mode. ``physics_rate_contacts``: the same work as the env's default, which
+    counts the foot contacts after every physics step: one ``stepSimulation`` per physics step, each followed
+    by one ``getContactPoints`` (a torque command resent before each, since it lasts one call); otherwise one
+    call of ``frame_skip`` sub-steps and one contact read per control step (the env's
+    ``physics_rate_contacts=False``)."""
     model = gym.spec(env_id).kwargs.get("model", "humanoid17")
     cid = pybullet.connect(pybullet.DIRECT)
     pybullet.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=cid)
     pybullet.setGravity(0, 0, -9.81, physicsClientId=cid)
+    calls = frame_skip if physics_rate_contacts else 1
     pybullet.setPhysicsEngineParameter(
-        fixedTimeStep=frame_skip / physics_hz, numSubSteps=frame_skip, physicsClientId=cid
+        fixedTimeStep=frame_skip / (physics_hz * calls), numSubSteps=frame_skip // calls, physicsClientId=cid
     )
     plane = pybullet.loadURDF("plane.urdf", physicsClientId=cid)
     body = pybullet.loadMJCF(MODELS[model], physicsClientId=cid)[0]
@@ -68,15 +79,16 @@ def bare_loop_rate(
                 body, ids, pybullet.POSITION_CONTROL, targetPositions=targets, forces=forces,
                 positionGains=[POSITION_GAIN] * n, velocityGains=[VELOCITY_GAIN] * n, physicsClientId=cid,
             )  # fmt: skip
-        else:
-            pybullet.setJointMotorControlArray(
-                body, ids, pybullet.TORQUE_CONTROL, forces=[0.0] * n, physicsClientId=cid
-            )
-        pybullet.stepSimulation(physicsClientId=cid)
+        for k in range(calls):
+            if control != "position" and (k == 0 or calls > 1):
+                pybullet.setJointMotorControlArray(
+                    body, ids, pybullet.TORQUE_CONTROL, forces=[0.0] * n, physicsClientId=cid
+                )
+            pybullet.stepSimulation(physicsClientId=cid)
+            pybullet.getContactPoints(bodyA=body, bodyB=plane, physicsClientId=cid)
         z = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)[0][2]
         pybullet.getBaseVelocity(body, physicsClientId=cid)
         pybullet.getJointStates(body, ids, physicsClientId=cid)
-        pybullet.getContactPoints(bodyA=body, bodyB=plane, physicsClientId=cid)
         pybullet.getLinkStates(body, [left, right], physicsClientId=cid)
         if z < 0.8 or i % 1000 == 999:  # the env's episode end: fallen, or the time limit
             pybullet.restoreState(start, physicsClientId=cid)
@@ -85,11 +97,13 @@ def bare_loop_rate(
     return rate
 
 
-def record_pd_commands(steps: int) -> tuple[list[list[float]], list[float], list[bool]]:
-    """Run ``HumanoidWalk-v1`` in ``control="pd"`` with the zero action and record what its servos sent
+def record_pd_commands(
+    steps: int, env_id: str = "HumanoidWalk-v1", **kwargs
+) -> tuple[list[list[float]], list[float], list[bool]]:
+    """Run ``env_id`` in ``control="pd"`` with the zero action and record what its servos sent
     Bullet (the force bounds of every physics step, the position gains) and where its episodes ended,
     so the bare loop can send the same commands and meet the same physics."""
-    env = gym.make("HumanoidWalk-v1", control="pd").unwrapped
+    env = gym.make(env_id, **{"control": "pd", **kwargs}).unwrapped
     sent: list[list[float]] = []
     servos = env._actuator.servos
     send = servos._motors
@@ -112,13 +126,15 @@ def record_pd_commands(steps: int) -> tuple[list[list[float]], list[float], list
     return sent, gains, ends
 
 
-def bare_pd_loop_rate(steps: int, frame_skip: int = 4, physics_hz: float = 240.0) -> float:
+def bare_pd_loop_rate(
+    steps: int, frame_skip: int = 4, physics_hz: float = 240.0, env_id: str = "HumanoidWalk-v1"
+) -> float:
     """The engine's limit for physics-rate servos on v1's body: the commands the env's servos sent in a
     recorded run, sent by raw pybullet calls before every physics step (beside reading the joints, as the
     servos must), the foot contacts read after each (the env counts them at the physics rate), and the
     state the env reads once per control step. The env's own cost is everything else: the PD arithmetic,
     the contact counting, the observation."""
-    sent, gains, ends = record_pd_commands(steps)
+    sent, gains, ends = record_pd_commands(steps, env_id)
     cid = pybullet.connect(pybullet.DIRECT)
     pybullet.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=cid)
     pybullet.setGravity(0, 0, -9.81, physicsClientId=cid)
@@ -156,7 +172,6 @@ def bare_pd_loop_rate(steps: int, frame_skip: int = 4, physics_hz: float = 240.0
         pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
         pybullet.getBaseVelocity(body, physicsClientId=cid)
         pybullet.getJointStates(body, ids, physicsClientId=cid)
-        pybullet.getContactPoints(bodyA=body, bodyB=plane, physicsClientId=cid)
         pybullet.getLinkStates(body, [left, right], physicsClientId=cid)
         if ends[i]:
             pybullet.restoreState(start, physicsClientId=cid)
@@ -252,19 +267,21 @@ def main() -> None:
         f"{args.clock} clock"
     )
     for control in ("position", "torque"):
-        # Interleaved rounds, best of each: a load that comes and goes hits all three alike.
-        # "one call": physics_rate_contacts=False, the bare loop's stepping (one stepSimulation per control
-        # step, contacts read once); the default counts the foot contacts after every physics step.
-        bare = plain = one_call = aided = 0.0
+        # Interleaved rounds, best of each: a load that comes and goes hits all alike. Each env row against the
+        # bare loop of the same PyBullet work: the default counts the foot contacts after every physics step
+        # (one stepSimulation per physics step); "one call" (physics_rate_contacts=False) steps a control step
+        # in one call and reads the contacts once; the aid's torques are extra work against the default's loop.
+        bare = bare_one = plain = one_call = aided = 0.0
         for _ in range(args.repeats):
-            bare = max(bare, bare_loop_rate(control, args.steps, env_id=env_id))
+            bare = max(bare, bare_loop_rate(control, args.steps, env_id=env_id, physics_rate_contacts=True))
+            bare_one = max(bare_one, bare_loop_rate(control, args.steps, env_id=env_id))
             plain = max(plain, env_rate(gym.make(env_id, control=control).unwrapped, args.steps))
             fast_env = gym.make(env_id, control=control, physics_rate_contacts=False).unwrapped
             one_call = max(one_call, env_rate(fast_env, args.steps))
             aided_env = gym.make(env_id, control=control, balance_assist=True).unwrapped
             aided = max(aided, env_rate(aided_env, args.steps))
         print(f"{control:9s} bare loop {bare:7.0f} | env {plain:7.0f} ({plain / bare:.2f} of bare)"
-              f" | env, one call {one_call:7.0f} ({one_call / bare:.2f})"
+              f" | one call: bare {bare_one:7.0f}, env {one_call:7.0f} ({one_call / bare_one:.2f})"
               f" | env + balance aid {aided:7.0f} ({aided / bare:.2f})")  # fmt: skip
     # control="pd" on v1 (zero action: mid-range targets, no offsets), against its own bare loop.
     bare = pd = pd_aided = 0.0
@@ -275,6 +292,13 @@ def main() -> None:
         pd_aided = max(pd_aided, env_rate(pd_aided_env, args.steps))
     print(f"pd (v1)   bare loop {bare:7.0f} | env {pd:7.0f} ({pd / bare:.2f} of bare)"
           f" | env + balance aid {pd_aided:7.0f} ({pd_aided / bare:.2f})")  # fmt: skip
+    # HumanoidWalk-v2 as registered (pd with the tuned gains, physics-rate power: one joint read per physics
+    # step, which the servos' next command and the state read share), against the pd bare loop of its commands.
+    bare = v2 = 0.0
+    for _ in range(args.repeats):
+        bare = max(bare, bare_pd_loop_rate(args.steps, env_id="HumanoidWalk-v2"))
+        v2 = max(v2, env_rate(gym.make("HumanoidWalk-v2").unwrapped, args.steps))
+    print(f"v2 (pd)   bare loop {bare:7.0f} | env {v2:7.0f} ({v2 / bare:.2f} of bare)")
     for name, rate in peers(args.steps).items():
         print(f"peer      {name:22s} {rate:7.0f} (zero action, resets on its own episode end)")
 

@@ -251,15 +251,18 @@ class Humanoid:
                     right = True
         return left, right
 
-    def read(self, feet_pressing: tuple[bool, bool] | None = None) -> BodyState:
+    def read(self, feet_pressing: tuple[bool, bool] | None = None, joint_states: tuple | None = None) -> BodyState:
         """Read the whole state with as few client calls as the API allows (this is the hot path).
 
         :param feet_pressing: the feet's contacts after the last physics step when the caller has
             already read them (the foot-contact counter has); None: read them here
+        :param joint_states: ``getJointStates`` of the actuated joints after the last physics step when the
+            caller has already read them (the physics-rate power hook has); None: read them here
         """
         pos, orn = self._get_base()
         lin, ang = self._get_velocity()
-        q, dq, _, tau = zip(*self._get_joints())  # (angle, velocity, reaction forces, motor torque)
+        states = self._get_joints() if joint_states is None else joint_states
+        q, dq, _, tau = zip(*states)  # (angle, velocity, reaction forces, motor torque)
         q, dq, tau = np.array(q), np.array(dq), np.array(tau)
         left, right = self.feet_pressing() if feet_pressing is None else feet_pressing
 

@@ -162,6 +162,9 @@ class PDServos:
         #: The servos' torque bound of the last physics step plus the offsets (N*m): what the motors could
         #: apply; the env reports the motors' actual torque.
         self.offsets = self._offsets
+        #: The joint states after the last physics step when a hook has read them already (the physics-rate
+        #: power hook): the next ``apply`` takes them instead of asking again, once. None: ask.
+        self.next_states: tuple | None = None
 
     def command(self, targets: np.ndarray, offsets: np.ndarray) -> None:
         """Set the control step's targets (rad) and torque offsets (N*m, clipped to the torque limits).
@@ -185,7 +188,10 @@ class PDServos:
         # velocity within the step (light links, high damping), the solver applies only what reaching
         # that velocity takes, with the true inertia of the loaded body (contacts included).
         # (joint state: angle, velocity, reaction forces, motor torque)
-        states = self._get_joints()
+        states = self.next_states
+        if states is None:
+            states = self._get_joints()
+        self.next_states = None
         force = [
             min(abs(kp * (target - joint[0]) - kd * joint[1]), limit)
             for kp, kd, target, limit, joint in zip(

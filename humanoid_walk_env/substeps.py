@@ -111,12 +111,23 @@ class PowerHook(SubstepHook):
         self._read = functools.partial(pybullet.getJointStates, body_id, list(joint_ids), physicsClientId=cid)
         self._sum = 0.0
         self._steps = 0
+        #: The joint states read after the last physics step (None after a reset, until the first): the state
+        #: read at the control step's end and the pd servos' next command reuse them instead of asking again.
+        self.last_states: tuple | None = None
+        # The pd servos read the joints before every physics step: the same reading as this one after the step
+        # before (nothing moves the body between the two), so they take it from here.
+        self._servos = getattr(actuator, "servos", None)
 
     def reset(self, env: HumanoidWalkEnv) -> None:
         self._sum, self._steps = 0.0, 0
+        self.last_states = None  # the reset moved the body
+        if self._servos is not None:
+            self._servos.next_states = None
 
     def after_substep(self, env: HumanoidWalkEnv, k: int) -> None:
-        states = self._read()
+        self.last_states = states = self._read()
+        if self._servos is not None:
+            self._servos.next_states = states
         # (joint state: angle, velocity, reaction forces, motor torque)
         tau = self._applied(SimpleNamespace(joint_torques=np.array([s[3] for s in states])))
         self._sum += float(np.abs(tau * np.array([s[1] for s in states])).sum())

@@ -425,6 +425,10 @@ class HumanoidWalkEnv(gym.Env):
             hooks.append(self._power)
         hooks.extend(self._world.hooks)  # the arena's pushes, friction changes (none by default)
         hooks.extend(extra_hooks)  # the caller's, after the env's own
+        # A caller's hook could move the body after the power hook's reading: then nothing reuses it.
+        self._power_reading_is_last = not extra_hooks
+        if self._power is not None and extra_hooks:
+            self._power._servos = None
         self._substeps = SubstepLoop(self._sim, self._actuator, hooks)
 
     def _declare_spaces(self) -> None:
@@ -560,7 +564,8 @@ class HumanoidWalkEnv(gym.Env):
         if self._assist is not None:
             self._assist_torque, self._assist_power, self._assist_positive_power = self._assist.pop_means()
         self._push_force = self._world.push_force()
-        state = self.body.read(self._contacts.pressing)  # the counter read the last physics step's contacts
+        # The counter read the last physics step's contacts; the power hook (if any) its joints.
+        state = self.body.read(self._contacts.pressing, self._power_states())
         obs = self._observation(state)
 
         if not _finite_state(state, obs):
@@ -648,6 +653,11 @@ class HumanoidWalkEnv(gym.Env):
         if self._power is not None:
             return self._mean_power
         return float(np.abs(self._actuator.applied_torques(s) * s.joint_velocities).sum())
+
+    def _power_states(self) -> tuple | None:
+        """The joint states the physics-rate power hook read after the last physics step, when nothing after it
+        (a caller's substep hook) may have moved the body; None: the state read asks for them."""
+        return self._power.last_states if self._power is not None and self._power_reading_is_last else None
 
     def _seen(self, obs: np.ndarray) -> np.ndarray:
         """The observation the agent gets: a copy, through the observation hooks (none by default)."""

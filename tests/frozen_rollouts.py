@@ -1,4 +1,4 @@
-"""Rollouts of the frozen ids (v0, v1) whose every number must stay bit for bit: the recorder and its cases.
+"""Rollouts of the frozen ids (v0, v1, v2) whose every number must stay bit for bit: the recorder and its cases.
 
 Each case makes an id with some arguments, steps it with seeded actions for ``STEPS`` control steps (resetting
 with the next seed when an episode ends) and keeps, per step, the observation, the reward, ``terminated`` and
@@ -63,6 +63,11 @@ CASES: dict[str, tuple[str, dict[str, Any], int, str]] = {
     "v1_position_downhill_one_call": (
         "HumanoidWalk-v1", {"ground_slope": -3.0, "physics_rate_contacts": False, "frame_skip": 3}, 9, "random",
     ),
+    # v2 is frozen too from its release on (its defaults: pd, the walking task, physics-rate power).
+    "v2": ("HumanoidWalk-v2", {}, 10, "smooth"),
+    "v2_slippery_random": ("HumanoidWalkSlippery-v2", {}, 11, "random"),
+    "v2_perturbed": ("HumanoidWalkPerturbed-v2", {"arena": {"kind": "random", "push_times_s": (0.1, 1.0)}}, 12,
+                     "smooth"),
 }
 #: Cases stepped through ``WalkingReward`` (name -> its keyword arguments), the reward a residual learner uses.
 WALKING_REWARD: dict[str, dict[str, Any]] = {

@@ -1,4 +1,4 @@
-"""v0 and v1 stay bit for bit: rollouts over seeds, control modes, the aid on and off, pushes, ice and slopes,
+"""v0, v1 and v2 stay bit for bit: rollouts over seeds, control modes, the aid on and off, pushes, ice and slopes,
 against records taken before the env was split into body, task and arena (``tests/frozen_rollouts.py``)."""
 
 import json
