@@ -237,7 +237,10 @@ class HumanoidWalkEnv(gym.Env):
       walking task in place of dx/dt, which paid for falling forward (a learner from scratch learned to lunge);
       ``physics_rate_power=True``, since the task's energy cost needs the power over the whole step (the
       end-of-step sample undercounts it by a third). Everything else as v1, so ``balance_assist=False``: no
-      aid. Termination as v1. Also new, and the same on every version: the constructor's grouped arguments
+      aid. Termination as v1. ``HumanoidWalkPerturbed-v2`` is v2 on ``arenas.RandomArena``: each episode a
+      friction in 0.1-1.0, a slope within +-5 degrees, a patch of ice one episode in four and two pushes of up
+      to 60 N s in any direction, drawn from ``reset(seed)`` (it replays, also after a pickle), for training
+      under perturbation. Also new, and the same on every version: the constructor's grouped arguments
       (``task``, ``arena``, ...), with every flat keyword kept.
     - v1: the body ``humanoid17_v1`` (``assets/humanoid17_v1.xml``), still 17 hinges: flat box feet
       0.25 x 0.09 x 0.05 m with the ankle over the rear third; hip_x -25..+15 degrees (v0: +5);
