@@ -62,10 +62,11 @@ def test_the_v0_notice_is_filtered_and_a_new_warning_still_shows() -> None:
     with warnings.catch_warnings(record=True) as caught:  # keeps the filters pytest set from pyproject
         gym.make("HumanoidWalk-v0").close()
         gym.make("HumanoidWalkSlippery-v0").close()
+        gym.make("HumanoidWalk-v1").close()  # frozen beside v2
         warnings.warn("some new deprecation", DeprecationWarning, stacklevel=1)
         warnings.warn("HumanoidWalk-v0 is out of date in some other sense", UserWarning, stacklevel=1)
     messages = [str(w.message) for w in caught]
-    assert not any("v0 is out of date. You should" in m for m in messages), messages
+    assert not any("is out of date. You should" in m for m in messages), messages
     assert "some new deprecation" in messages and len(messages) == 2, messages
 
 
