@@ -21,6 +21,8 @@ from baselines import BalancedGait
 from tree_agents.dagger import DAgger, ResidualTeacher, evaluate_student, make_teacher, ppo_from_student
 
 ROOT = pathlib.Path(__file__).parent.parent
+# The issue asks for HumanoidWalk-v1 (BalancedGait's env): its notice that v2 exists is expected here.
+pytestmark = pytest.mark.filterwarnings("ignore:.*HumanoidWalk-v1 is out of date")
 
 
 def _venv(seed: int = 0):
@@ -190,3 +192,25 @@ def test_the_residual_teacher_is_the_shipped_residual_walker():
 def test_the_yaml_entry_is_balanced_gaits_env():
     entries = yaml.safe_load((ROOT / "tree_agents" / "hyperparams" / "dagger.yml").read_text())
     assert entries["HumanoidWalk-v1"]["env_kwargs"] == BalancedGait.env_kwargs()
+
+
+def test_the_shipped_student_walks_through_enjoy_with_no_controller(monkeypatch):
+    """``enjoy -f pretrained --algo dagger``: the shipped student walks a full episode of at least 15 m, and no
+    controller (BalancedGait, a residual or controller wrapper) is built anywhere in the loop."""
+    import baselines.balanced_gait
+    import humanoid_walk_env.wrappers as wrappers
+    from humanoid_walk_cli.enjoy import watch
+
+    built: list[str] = []
+    for cls in (baselines.balanced_gait.BalancedGait, wrappers.ResidualActions, wrappers.ControllerCommandActions,
+                wrappers.ScaledControllerActions):  # fmt: skip
+        original = cls.__init__
+
+        def spy(self, *args, _original=original, _name=cls.__name__, **kwargs):
+            built.append(_name)
+            _original(self, *args, **kwargs)
+
+        monkeypatch.setattr(cls, "__init__", spy)
+    (episode,) = watch(str(ROOT / "pretrained"), "dagger", "HumanoidWalk-v1", episodes=1, seed=0)
+    assert built == []
+    assert not episode.fell and episode.length == 1000 and episode.distance >= 15.0, episode
