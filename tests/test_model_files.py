@@ -23,11 +23,12 @@ def run_cli(*args: str, cwd: pathlib.Path) -> subprocess.CompletedProcess[str]:
 
 
 def test_enjoy_on_a_truncated_model_prints_one_line_naming_it(tmp_path: pathlib.Path) -> None:
-    trained = run_cli("train", "--algo", "tree-q", "-n", "120", "-f", "logs", "--eval-steps", "0", cwd=tmp_path)
+    v0 = ("--algo", "tree-q", "--env", "HumanoidWalk-v0", "-f", "logs")
+    trained = run_cli("train", *v0, "-n", "120", "--eval-steps", "0", cwd=tmp_path)
     assert trained.returncode == 0, trained.stderr[-3000:]
     model = tmp_path / "logs" / "tree-q" / "HumanoidWalk-v0_1" / "HumanoidWalk-v0.zip"
     model.write_bytes(model.read_bytes()[:300])  # cut short, as by a full disk or a copy that stopped
-    enjoyed = run_cli("enjoy", "--algo", "tree-q", "-f", "logs", "--episodes", "1", cwd=tmp_path)
+    enjoyed = run_cli("enjoy", *v0, "--episodes", "1", cwd=tmp_path)
     assert enjoyed.returncode == 2
     assert "Traceback" not in enjoyed.stderr
     last = enjoyed.stderr.strip().splitlines()[-1]
