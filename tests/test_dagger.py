@@ -142,6 +142,39 @@ def test_learn_logs_calls_back_and_stops(tmp_path):
     assert [r["beta"] for r in model.history] == [1.0, 0.5]
 
 
+def test_an_interrupted_learn_leaves_the_best_student_so_far(monkeypatch):
+    """Ctrl-C in the middle of the third round's fit (the weights already moved): the policy is the best evaluated
+    round's, not the half-trained one, so what ``train`` saves on Ctrl-C is the best student so far."""
+    import copy
+
+    model = _dagger(_venv(5), eval_seeds=[500], eval_max_steps=40)
+    snapshots: list[dict] = []
+    fit = model._fit
+
+    def interrupted_fit(dataset):
+        if len(snapshots) == 2:
+            with th.no_grad():
+                for parameter in model.policy.parameters():
+                    parameter.add_(0.01)
+            raise KeyboardInterrupt
+        return fit(dataset)
+
+    class Snapshots(BaseCallback):
+        def _on_step(self) -> bool:
+            return True
+
+        def _on_rollout_end(self) -> None:
+            snapshots.append(copy.deepcopy(self.model.policy.state_dict()))
+
+    monkeypatch.setattr(model, "_fit", interrupted_fit)
+    with pytest.raises(KeyboardInterrupt):
+        model.learn(6000, callback=Snapshots())
+    assert model.best_round in (0, 1) and model.rounds_done == 2
+    best = snapshots[model.best_round]
+    for name, value in model.policy.state_dict().items():
+        assert th.equal(value, best[name]), name
+
+
 def test_bad_arguments_are_refused_by_name():
     venv = _venv(4)
     for teacher in (None, object(), "no-such-teacher", {"residual": {}}):

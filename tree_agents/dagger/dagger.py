@@ -258,34 +258,37 @@ class DAgger(BaseAlgorithm):
             callback.update_locals({"self": self, "infos": infos, "dones": dones})
             return callback.on_step()
 
-        while self.num_timesteps < total_timesteps and not stopped:
-            i = self.rounds_done
-            beta = self.beta(i)
-            callback.on_rollout_start()
-            start = time.perf_counter()
-            budget = min(self.steps_per_round, total_timesteps - self.num_timesteps)
-            rollout = self._collector.collect(budget, beta, self._student_actions, on_step)
-            stopped = len(rollout.labels) < budget
-            self._dataset.add(rollout.observations, rollout.labels)
-            collect_s = time.perf_counter() - start
-            train_mse = self._fit(self._dataset)
-            evaluation = self._evaluate()
-            self._collector.restart()
-            self.rounds_done += 1
-            record = self._record(i, beta, rollout, train_mse, evaluation, collect_s, time.perf_counter() - start)
-            if evaluation is not None and (self.best_score is None or evaluation.score() > self.best_score):
-                self.best_score, self.best_round = evaluation.score(), i
-                best_state = copy.deepcopy(self.policy.state_dict())
-            self.logger.record("dagger/best_round", self.best_round)
-            callback.update_locals(locals())
-            callback.on_rollout_end()
-            if self.verbose:
-                print(_round_line(record), flush=True)
-            if log_interval and self.rounds_done % log_interval == 0:
-                self.logger.dump(step=self.num_timesteps)
-        if best_state is not None:
-            # The best student of the evaluation, not the last: rounds are unstable.
-            self.policy.load_state_dict(best_state)
+        try:
+            while self.num_timesteps < total_timesteps and not stopped:
+                i = self.rounds_done
+                beta = self.beta(i)
+                callback.on_rollout_start()
+                start = time.perf_counter()
+                budget = min(self.steps_per_round, total_timesteps - self.num_timesteps)
+                rollout = self._collector.collect(budget, beta, self._student_actions, on_step)
+                stopped = len(rollout.labels) < budget
+                self._dataset.add(rollout.observations, rollout.labels)
+                collect_s = time.perf_counter() - start
+                train_mse = self._fit(self._dataset)
+                evaluation = self._evaluate()
+                self._collector.restart()
+                self.rounds_done += 1
+                record = self._record(i, beta, rollout, train_mse, evaluation, collect_s, time.perf_counter() - start)
+                if evaluation is not None and (self.best_score is None or evaluation.score() > self.best_score):
+                    self.best_score, self.best_round = evaluation.score(), i
+                    best_state = copy.deepcopy(self.policy.state_dict())
+                self.logger.record("dagger/best_round", self.best_round)
+                callback.update_locals(locals())
+                callback.on_rollout_end()
+                if self.verbose:
+                    print(_round_line(record), flush=True)
+                if log_interval and self.rounds_done % log_interval == 0:
+                    self.logger.dump(step=self.num_timesteps)
+        finally:
+            if best_state is not None:
+                # The best student of the evaluation, not the last (rounds are unstable), also when a
+                # Ctrl-C ends training: what the caller saves then is the best student so far.
+                self.policy.load_state_dict(best_state)
         callback.on_training_end()
         return self
 
