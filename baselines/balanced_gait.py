@@ -82,15 +82,18 @@ class BalancedGait(FixedPolicy):
     :param env: the env it acts in (HumanoidWalkEnv in ``control="pd"`` with the humanoid17_v1 body, wrapped
         or not, or a VecEnv of them)
     :param gains: every setting (:class:`BalancedGaitGains`, or a name of :meth:`BalancedGaitGains.named`);
-        None: the defaults with the ground-sensing law, which switches to :data:`SLIPPERY_GAINS` when it senses
-        the stance foot slide (``baselines.ground_sensing``). It never reads the simulator's friction.
+        None: the defaults
     :param target_speed: forward speed to walk at, m/s (> 0); also settable per step (``set_command``);
         None: the gains' ``default_speed``
     :param heading: direction to walk in, rad (0: +x)
     :param sensing: the ground-sensing law (:class:`baselines.ground_sensing.GroundSensing`, a mapping of its
-        settings, True or False); None: on when ``gains`` is None, off when gains are given (told)
+        settings, or True for its defaults; the default): from ``gains`` it switches to :data:`SLIPPERY_GAINS` (or
+        :data:`ICE_GAINS` in mid-walk) when it senses the stance foot slide, and never reads the simulator's
+        friction. False or None: no law, the ``gains`` throughout (told the ground). It is on or off whatever
+        ``gains`` are, so ``gains=BalancedGaitGains()`` is the default controller.
     :param recovery: push recovery (:class:`~baselines.push_recovery.PushRecovery`, a mapping of its settings,
-        True for its defaults); None or False: none (it acts only outside the unperturbed walk's envelope)
+        True for its defaults); None or False: none (it acts only outside the unperturbed walk's envelope). Its
+        ``com_height`` left None is the body's (``env.com_height``)
     """
 
     #: What ``set_command`` takes (a learner's actions): m/s, rad, and offsets (rad) added to the
@@ -103,13 +106,15 @@ class BalancedGait(FixedPolicy):
         gains: BalancedGaitGains | str | None = None,
         target_speed: float | None = None,
         heading: float = 0.0,
-        sensing: ground_sensing.GroundSensing | Mapping[str, Any] | bool | None = None,
+        sensing: ground_sensing.GroundSensing | Mapping[str, Any] | bool | None = True,
         recovery: PushRecovery | Mapping[str, Any] | bool | None = None,
     ) -> None:
         read = env_reader(env)
         self.recovery = recovery_of(recovery)
-        # Nothing of the simulator's ground is read: with no gains, the law senses it from the observation.
-        self.sensing = ground_sensing.GroundSensing.of(gains is None if sensing is None else sensing)
+        if self.recovery is not None:
+            self.recovery = self.recovery.for_body(read("com_height"))  # the capture point's pendulum: this body's
+        # Nothing of the simulator's ground is read: the law senses it from the observation.
+        self.sensing = ground_sensing.GroundSensing.of(sensing)
         self.gains = _gains_of(gains)
         self.slip_gains = SLIPPERY_GAINS  # what the law switches to on a slip in the first step
         self.ice_gains = ICE_GAINS  # ... and on one in mid-walk

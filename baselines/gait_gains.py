@@ -130,8 +130,8 @@ class BalancedGaitGains:
     def for_friction(cls, friction: float) -> BalancedGaitGains:
         """The tuned settings for a ground a user knows: :data:`SLIPPERY_GAINS` below a contact friction of 0.5
         (``HumanoidWalkSlippery-v1``, 0.1), the defaults above it (``HumanoidWalk-v1``, 1.0). A helper for
-        being told (``BalancedGait(env, gains=BalancedGaitGains.for_friction(f))``); BalancedGait never calls
-        it: with no ``gains`` it senses the ground (``baselines.ground_sensing``).
+        being told (``BalancedGait(env, gains=BalancedGaitGains.for_friction(f), sensing=False)``); BalancedGait
+        never calls it: with ``sensing`` on (the default) it senses the ground (``baselines.ground_sensing``).
 
         :param friction: the ground's friction coefficient (the env's ``ground_friction``)
         """

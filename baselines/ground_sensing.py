@@ -56,8 +56,8 @@ class GroundSensing:
     :param probe_speed: the first step's test: the stance foot's speed outward or backward above which it slips
     :param probe_samples: ... for this many samples in a row
     :param probe_window: ... measured from ``min_stance_seconds`` until this many seconds into the first stance
-    :param slip_speed: later stances: the stance foot's backward speed (against the heading) that is a slip
-        (None: no test in later stances)
+    :param slip_speed: later stances: the forward speed (along the heading) of the stance sole's bearing corner
+        that is a slip: a foot set down ahead on ice keeps going (None: no test in later stances)
     :param slip_speed_lateral: ... and its sideways speed (either way) that is one (None: not tested)
     :param slip_samples: samples in a row past ``slip_speed`` or ``slip_speed_lateral`` that switch to slip
     :param min_stance_seconds: a stance is sampled from this time after touch-down (the landing's impact)

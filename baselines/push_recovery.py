@@ -22,6 +22,7 @@ for 40 N s ones). Then, per control step, with ``e`` the speed beyond the walk's
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -61,7 +62,8 @@ class PushRecovery:
     :param forward_above: it acts when the forward speed exceeds the target by more than this (m/s)
     :param backward_above: ... or falls short of it by more than this (m/s; ``inf``: never on backward pushes)
     :param lateral_above: ... or the lateral speed's magnitude exceeds this (m/s)
-    :param com_height: the centre of mass's height for the capture point's ``omega`` (m)
+    :param com_height: the centre of mass's height for the capture point's ``omega`` (m); None: the body's, which
+        BalancedGait reads from its env (``env.com_height``, 0.891 m for humanoid17_v1 standing)
     :param hip_height: the hip's height over the ground, to turn a foot shift into a thigh angle (m)
     :param placement_gain: share of the capture point's shift beyond the envelope the swing foot follows, sagittal
     :param placement_gain_lateral: the same, lateral
@@ -87,10 +89,11 @@ class PushRecovery:
     forward_above: float = math.inf
     backward_above: float = math.inf
     lateral_above: float = 0.8
-    com_height: float = 1.0
+    com_height: float | None = None
     hip_height: float = 0.85
-    placement_gain: float = 0.86
-    placement_gain_lateral: float = 1.78
+    # Tuned as 0.86 and 1.78 with a 1 m pendulum; times sqrt(1 m / 0.891 m) the same foot placement with the body's.
+    placement_gain: float = 0.9111
+    placement_gain_lateral: float = 1.886
     max_angle: float = 0.6
     quick_touchdown: bool = True
     lateral_lift: float = -0.23
@@ -111,7 +114,7 @@ class PushRecovery:
             ranges[name] = (0.0, None, True)
         for name in ("placement_gain", "placement_gain_lateral", "lean_back", "max_lean_back", "touchdown_after"):
             ranges[name] = (0.0, None)
-        check_fields(self, ranges, flags=("quick_touchdown",),
+        check_fields(self, ranges, flags=("quick_touchdown",), optional=("com_height",),
                      infinite=("forward_above", "backward_above", "lateral_above"))  # fmt: skip
         if self.lateral_nominal > self.lateral_above or self.forward_nominal > self.forward_above:
             raise ValueError("PushRecovery.lateral_nominal and forward_nominal must be at most lateral_above and "
@@ -119,8 +122,17 @@ class PushRecovery:
 
     @property
     def omega(self) -> float:
-        """The pendulum's rate sqrt(g / com_height), 1/s."""
+        """The pendulum's rate sqrt(g / com_height), 1/s.
+
+        :raises ValueError: ``com_height`` is None (not yet given the body's: :meth:`for_body`)
+        """
+        if self.com_height is None:
+            raise ValueError("PushRecovery.com_height is None: give the body's, PushRecovery.for_body(env.com_height)")
         return math.sqrt(GRAVITY / self.com_height)
+
+    def for_body(self, com_height: float) -> PushRecovery:
+        """These settings with the body's centre-of-mass height where ``com_height`` is None (m)."""
+        return self if self.com_height is not None else dataclasses.replace(self, com_height=float(com_height))
 
     def assess(self, speed_error: float, v_lat: float, d_lat: float, stance_left: bool) -> Adjustment | None:
         """What to change this control step, or None inside the envelope (the controller acts as without it).

@@ -1,7 +1,7 @@
 """False alarms of BalancedGait's ground-sensing law under the robustness protocol's pushes (issue 19).
 
 Each push episode is run twice on friction 1.0, no aid: BalancedGait with the law (no ``gains``) and told the
-defaults (``gains="default"``: the controller as it was before the law). Until the law fires the two are the same
+defaults (``sensing=False``: the controller as it was before the law). Until the law fires the two are the same
 episode bit for bit, so a fire is the only way they can differ. Prints each episode and, per direction and
 impulse, the pushes survived by each and how often the law fired::
 
@@ -44,7 +44,7 @@ def main() -> None:
     table: dict[tuple[str, float], list[int]] = {}
     for seed in protocol.seeds:
         env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())
-        told, sensing = BalancedGait(env, gains="default"), BalancedGait(env)
+        told, sensing = BalancedGait(env, sensing=False), BalancedGait(env)
         *_, strikes = run_episode(told, env, seed, protocol.episode_s)
         for trial in push_trials(protocol, seed, strikes):
             outcome = {}

@@ -135,7 +135,7 @@ def main() -> None:
     }  # fmt: skip
     gains = args.gains if args.gains is not None else ("slippery" if "Slippery" in args.env else "default")
     if gains != "sense":
-        wrapper["controller_kwargs"] = {"gains": gains}
+        wrapper["controller_kwargs"] = {"gains": gains, "sensing": False}
     run = args.out / args.algo / f"{args.env}_{args.seed + 1}"
     (run / args.env).mkdir(parents=True, exist_ok=True)
     venv = VecNormalize(

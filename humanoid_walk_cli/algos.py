@@ -130,7 +130,7 @@ def _balanced_gait(venv: VecEnv, settings: RunSettings, seed: int | None, tb: st
     kwargs = dict(settings.algo_kwargs)
     gains = kwargs.pop("gains", None)
     try:
-        # gains: a mapping of BalancedGaitGains' fields, or a name ("slippery"); none: it senses the ground.
+        # gains: a mapping of BalancedGaitGains' fields, or a name ("slippery"); sensing:false to be told the ground.
         told = BalancedGaitGains(**gains) if isinstance(gains, dict) and gains else (gains or None)
         return BalancedGait(venv, gains=told, **kwargs)
     except (TypeError, ValueError) as error:

@@ -119,7 +119,7 @@ def test_one_controller_serves_both_grounds_told_or_sensing():
     from baselines.balanced_gait import SLIPPERY_GAINS
 
     env = gym.make("HumanoidWalkSlippery-v1", **BalancedGait.env_kwargs(SLIPPERY_GAINS))
-    told = BalancedGait(env, gains="slippery")
+    told = BalancedGait(env, gains="slippery", sensing=False)
     assert told.gains is SLIPPERY_GAINS and told.target_speed == SLIPPERY_GAINS.default_speed and told.sensing is None
     sensing = BalancedGait(env)  # not told: the defaults until it senses the slip (tests/test_ground_sensing.py)
     assert sensing.gains == BalancedGaitGains() and sensing.slip_gains is SLIPPERY_GAINS and sensing.sensing
@@ -172,3 +172,27 @@ def test_one_controller_serves_two_envs_at_once_and_never_swaps_its_settings():
         np.testing.assert_array_equal(np.array(together[name]), np.array(alone[name]))
     ice.close()
     grip.close()
+
+
+def test_state_row_2_counts_seconds_since_the_legs_swapped_not_in_the_swing_state():
+    """Row 2 runs on through the swing's change from lifting (row 3: 0) to reaching (1) and restarts only when
+    the legs swap (row 1 changes); the docs say so."""
+    env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())
+    gait = BalancedGait(env)
+    assert "seconds since the legs last swapped" in " ".join(BalancedGait.__doc__.split())
+    obs, _ = env.reset(seed=0)
+    state, start, rows = None, np.array([True]), []
+    for _ in range(120):
+        action, state = gait.predict(obs, state, episode_start=start)
+        start = np.array([False])
+        rows.append(state[0, :4].copy())
+        obs, *_ = env.step(action)
+    rows = np.array(rows)
+    walking = rows[:, 0] > 0.55  # after standing and the weight shift
+    lifted = np.flatnonzero(walking[1:] & (rows[1:, 3] == 1.0) & (rows[:-1, 3] == 0.0)) + 1
+    assert len(lifted) >= 2
+    for i in lifted:  # the swing state changed, the stance did not: the clock ran on
+        assert rows[i, 1] == rows[i - 1, 1] and rows[i, 2] == pytest.approx(rows[i - 1, 2] + gait.dt)
+    swaps = np.flatnonzero(walking[1:] & (rows[1:, 1] != rows[:-1, 1])) + 1
+    assert len(swaps) >= 2 and np.all(rows[swaps, 2] == 0.0)
+    env.close()

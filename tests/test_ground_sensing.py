@@ -118,8 +118,8 @@ def test_it_builds_and_acts_where_the_friction_cannot_be_read():
     state, actions = _run({"friction_schedule": [[0.0, 0.1]]}, 1.0)
     assert state.shape == (1, STATE_SIZE) and len(actions) == 60
     assert state[0, GAIT_ROWS + gs.FIRES] == 1.0  # and it found the ice anyway
-    # Told gains act the same behind the traps (gains given: no law, the law's rows stay zero).
-    told_state, _ = _run({}, 0.2, gains=SLIPPERY_GAINS)
+    # Told gains act the same behind the traps (sensing=False: no law, the law's rows stay zero).
+    told_state, _ = _run({}, 0.2, gains=SLIPPERY_GAINS, sensing=False)
     assert not told_state[0, GAIT_ROWS:].any()
 
 
@@ -130,7 +130,7 @@ def test_the_law_fires_in_the_first_step_on_ice_and_not_on_the_nominal_ground():
     assert slip_state[0, 0] < 0.5  # it restarted the gait from standing (the first step ends about 0.58 s in)
     grip_state, grip_actions = _run({}, 1.0)
     assert not grip_state[0, GAIT_ROWS:].any()
-    _, told_actions = _run({}, 1.0, gains=BalancedGaitGains())
+    _, told_actions = _run({}, 1.0, gains=BalancedGaitGains(), sensing=False)
     assert np.array_equal(np.array(grip_actions), np.array(told_actions))  # never fired: the default actions
 
 
@@ -159,3 +159,33 @@ def test_bad_settings_raise_naming_the_argument(kwargs, name):
     env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())
     with pytest.raises(ValueError, match=name):
         BalancedGait(env, **kwargs)
+
+
+def test_passing_the_default_gains_changes_nothing_sensing_is_its_own_argument():
+    """On ice from the start the law fires and restarts the gait: ``gains=BalancedGaitGains()`` (or the name
+    "default") is the default controller, sensing included; only ``sensing=False`` tells it the ground."""
+    ice = {"friction_schedule": [[0.0, 0.1]]}
+    state, default_actions = _run(ice, 1.0)
+    assert state[0, GAIT_ROWS + gs.MODE] == 1.0
+    for gains in (BalancedGaitGains(), "default"):
+        _, actions = _run(ice, 1.0, gains=gains)
+        np.testing.assert_array_equal(np.array(actions), np.array(default_actions))
+    told_state, told_actions = _run(ice, 1.0, gains=BalancedGaitGains(), sensing=False)
+    assert not told_state[0, GAIT_ROWS:].any() and not np.array_equal(np.array(told_actions), np.array(default_actions))
+
+
+def test_the_mid_walk_test_is_on_the_soles_forward_speed_as_documented():
+    """A sole sliding forward (along the heading) past ``slip_speed`` for ``slip_samples`` samples is a slip; one
+    sliding backward as fast is not: the setting's doc says forward, and the comment its default (0.2 m/s)."""
+    law = gs.GroundSensing()
+    doc = gs.GroundSensing.__doc__.split(":param slip_speed:")[1].split(":param")[0]
+    assert "forward" in doc and "backward" not in doc
+    source = pathlib.Path(gs.__file__).read_text()
+    assert law.slip_speed == 0.2 and "passes 0.2 m/s" in source and "passes 0.3 m/s" not in source
+
+    def fired(sole_forward: float) -> bool:
+        rows = np.zeros(gs.SENSE_ROWS)
+        reading = gs.FootReading(0.0, 0.0, sole_forward, 0.0, 0.0, True)
+        return any(gs.sense(law, rows, reading, 2.0, False, 0.1, 1 / 60) for _ in range(law.slip_samples))
+
+    assert fired(law.slip_speed + 0.05) and not fired(-(law.slip_speed + 0.05)) and not fired(law.slip_speed - 0.05)

@@ -90,7 +90,7 @@ def test_the_robustness_lab_builds_it_from_hyperparams():
     hyperparams = {"recovery": {"lateral_above": 0.9}}  # robustness --hyperparams "recovery:{lateral_above: 0.9}"
     source = agent_source("balanced-gait", "HumanoidWalk-v1", "logs", 0, {}, 0, None, hyperparams)
     env = make_env("HumanoidWalk-v1", source.env_kwargs, source.env_wrapper)
-    assert source.build(env).recovery == PushRecovery(lateral_above=0.9)
+    assert source.build(env).recovery == PushRecovery(lateral_above=0.9).for_body(env.unwrapped.com_height)
     env.close()
     with pytest.raises(UsageError, match="--hyperparams: tree-q is loaded from its run"):
         agent_source("tree-q", "HumanoidWalk-v1", "logs", 0, {}, 0, None, hyperparams)
@@ -113,3 +113,16 @@ def test_it_acts_on_every_large_sideways_push_and_never_before_it(seed):
         assert n > start + 20, (t_plain, t)  # both still up half a second after the push began
         assert plain[:start].tobytes() == with_recovery[:start].tobytes()  # nothing before the push
         assert not np.array_equal(plain[start:n], with_recovery[start:n]), force  # it acts on the push
+
+
+def test_the_capture_points_pendulum_is_the_bodys_centre_of_mass_height():
+    """``com_height`` left None is the env's (``env.com_height``, 0.891 m for humanoid17_v1), not 1 m."""
+    env = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())
+    body = env.unwrapped.com_height
+    assert body == pytest.approx(0.891, abs=0.001)
+    recovery = BalancedGait(env, recovery=True).recovery
+    assert recovery.com_height == body and recovery.omega == pytest.approx((9.81 / body) ** 0.5)
+    assert BalancedGait(env, recovery={"com_height": 1.0}).recovery.com_height == 1.0  # a given height stays
+    with pytest.raises(ValueError, match="com_height"):
+        _ = PushRecovery().omega  # no body given yet
+    env.close()

@@ -85,7 +85,7 @@ HumanoidWalk-v1-residual: &residual
         scale: 0.15
         smoothing: 0.0
         reward: {target_speed: 1.5, fall_penalty: 5.0, energy_weight: 0.0}
-        controller_kwargs: {gains: default}  # told (no ground sensing), as the shipped v1 walkers were trained
+        controller_kwargs: {gains: default, sensing: false}  # told (no ground sensing), as the shipped v1 walkers were trained
   normalize: {norm_obs: true, norm_reward: false}
   n_steps: 1024
   batch_size: 256
@@ -100,8 +100,8 @@ HumanoidWalk-v1-residual: &residual
     log_std_init: -1.0
 
 # The slippery ground (friction 0.1): the reward's target is 0.8 m/s (BalancedGait alone walks 0.30-0.34 there).
-# BalancedGait is told the ground by this configuration (gains: slippery, SLIPPERY_GAINS from the first step), as
-# the shipped walker pretrained/ppo/HumanoidWalkSlippery-v1_1 was trained; without it, it senses the ground.
+# BalancedGait is told the ground by this configuration (gains: slippery and sensing: false: SLIPPERY_GAINS from the
+# first step), as the shipped walker pretrained/ppo/HumanoidWalkSlippery-v1_1 was trained; without them, it senses.
 HumanoidWalkSlippery-v1-residual:
   <<: *residual
   env_wrapper:
@@ -109,7 +109,7 @@ HumanoidWalkSlippery-v1-residual:
         scale: 0.15
         smoothing: 0.0
         reward: {target_speed: 0.8, fall_penalty: 5.0, energy_weight: 0.0}
-        controller_kwargs: {gains: slippery}
+        controller_kwargs: {gains: slippery, sensing: false}
 
 # The same with the residual's reach ramped from 0.05 to 0.15 over the first half of training
 # (baselines.residual_schedule.ResidualScaleSchedule, an SB3 callback named by rl-zoo3's callback key).

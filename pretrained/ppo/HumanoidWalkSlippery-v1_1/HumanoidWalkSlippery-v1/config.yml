@@ -14,6 +14,7 @@ env_wrapper:
       energy_weight: 0.0
     controller_kwargs:
       gains: slippery
+      sensing: false
 env_kwargs:
   control: pd
   pd_kp:
