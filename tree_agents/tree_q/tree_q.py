@@ -134,61 +134,23 @@ class PartitionTreeQ(BaseAlgorithm):
         device: th.device | str = "cpu",
         _init_setup_model: bool = True,
     ) -> None:
-        super().__init__(
-            policy,
-            env,
-            learning_rate=learning_rate,
-            policy_kwargs=policy_kwargs,
-            stats_window_size=stats_window_size,
-            tensorboard_log=tensorboard_log,
-            verbose=verbose,
-            device=device,
-            support_multi_env=True,
-            seed=seed,
-        )
-        (
-            _,
-            self.gamma,
-            self.exploration_fraction,
-            self.exploration_initial_eps,
-            self.exploration_final_eps,
-        ) = check_q_learning_arguments(
-            learning_rate, gamma, exploration_fraction, exploration_initial_eps, exploration_final_eps
-        )
-        self.n_step = check_int("n_step", n_step, 1)
+        super().__init__(policy, env, learning_rate=learning_rate, policy_kwargs=policy_kwargs,
+                         stats_window_size=stats_window_size, tensorboard_log=tensorboard_log, verbose=verbose,
+                         device=device, support_multi_env=True, seed=seed)  # fmt: skip
+        self.gamma, self.n_step = gamma, n_step
+        self.exploration_fraction = exploration_fraction
+        self.exploration_initial_eps, self.exploration_final_eps = exploration_initial_eps, exploration_final_eps
         # GrowthRule checks min_samples_split, min_gain, criterion, min_samples_leaf, the limits.
-        self.rule = GrowthRule(
-            min_samples_split=min_samples_split,
-            min_gain=min_gain,
-            criterion=criterion,
-            min_samples_leaf=min_samples_leaf,
-            max_leaves=max_leaves,
-            max_depth=max_depth,
-            split_interval=split_interval,
-        )
-        self.buffer_size = 2 * min_samples_split if buffer_size is None else int(buffer_size)
-        if self.buffer_size < min_samples_split:
-            raise ValueError(
-                f"buffer_size must be >= min_samples_split ({min_samples_split}), got {buffer_size}"
-            )
-        self.inherit_q = bool(inherit_q)
-        self.q_init = check_q_init(q_init)
-        if not np.isfinite(split_prior) or split_prior < 0:
-            raise ValueError(f"split_prior must be a finite number >= 0, got {split_prior}")
-        self.split_prior = float(split_prior)
-        self.refresh_targets = bool(refresh_targets)
-        self.trace_lambda = check_fraction("trace_lambda", trace_lambda)
-        if self.trace_lambda > 0 and self.n_step != 1:
-            raise ValueError(
-                f"trace_lambda needs n_step=1 (Q(lambda) is the other way to propagate), got n_step={self.n_step}"
-            )
-        self.replay_size = check_int("replay_size", replay_size, 0)
-        self.replay_updates = check_int("replay_updates", replay_updates, 0)
-        self.replay: TransitionReplay | None = None
-        if exploration_hold != 0 and not (np.isfinite(exploration_hold) and exploration_hold > 1):
-            raise ValueError(f"exploration_hold must be 0 (off) or a zeta exponent > 1, got {exploration_hold}")
-        self.exploration_hold = float(exploration_hold)
+        self.rule = GrowthRule(min_samples_split=min_samples_split, min_gain=min_gain, criterion=criterion,
+                               min_samples_leaf=min_samples_leaf, max_leaves=max_leaves, max_depth=max_depth,
+                               split_interval=split_interval)  # fmt: skip
+        self.buffer_size = 2 * min_samples_split if buffer_size is None else buffer_size
+        self.inherit_q, self.q_init, self.split_prior = inherit_q, q_init, split_prior
+        self.refresh_targets, self.trace_lambda, self.exploration_hold = refresh_targets, trace_lambda, exploration_hold
+        self.replay_size, self.replay_updates = replay_size, replay_updates
+        self._check_settings()
         self.exploration_rate = self.exploration_initial_eps
+        self.replay: TransitionReplay | None = None
         self.table: TreeQTable | None = None
         self._save_format = SAVE_FORMAT
         # The mean |TD error| since the last log dump, as a sum and a count: bounded however
@@ -196,6 +158,35 @@ class PartitionTreeQ(BaseAlgorithm):
         self._td_error_sum, self._td_error_count = 0.0, 0
         if _init_setup_model:
             self._setup_model()
+
+    def _check_settings(self) -> None:
+        """Every setting checked and converted in this one place (a ValueError naming the first bad one)."""
+        _, self.gamma, self.exploration_fraction, self.exploration_initial_eps, self.exploration_final_eps = (
+            check_q_learning_arguments(self.learning_rate, self.gamma, self.exploration_fraction,
+                                       self.exploration_initial_eps, self.exploration_final_eps)
+        )  # fmt: skip
+        self.n_step = check_int("n_step", self.n_step, 1)
+        self.buffer_size = int(self.buffer_size)
+        if self.buffer_size < self.rule.min_samples_split:
+            raise ValueError(
+                f"buffer_size must be >= min_samples_split ({self.rule.min_samples_split}), got {self.buffer_size}"
+            )
+        self.inherit_q, self.refresh_targets = bool(self.inherit_q), bool(self.refresh_targets)
+        self.q_init = check_q_init(self.q_init)
+        if not np.isfinite(self.split_prior) or self.split_prior < 0:
+            raise ValueError(f"split_prior must be a finite number >= 0, got {self.split_prior}")
+        self.split_prior = float(self.split_prior)
+        self.trace_lambda = check_fraction("trace_lambda", self.trace_lambda)
+        if self.trace_lambda > 0 and self.n_step != 1:
+            raise ValueError(
+                f"trace_lambda needs n_step=1 (Q(lambda) is the other way to propagate), got n_step={self.n_step}"
+            )
+        self.replay_size = check_int("replay_size", self.replay_size, 0)
+        self.replay_updates = check_int("replay_updates", self.replay_updates, 0)
+        hold = self.exploration_hold
+        if hold != 0 and not (np.isfinite(hold) and hold > 1):
+            raise ValueError(f"exploration_hold must be 0 (off) or a zeta exponent > 1, got {hold}")
+        self.exploration_hold = float(hold)
 
     @classmethod
     def paper(
