@@ -21,6 +21,7 @@ from humanoid_walk_cli.parsing import UsageError, parse_key_values
 from humanoid_walk_cli.records import aid_words, env_aid_words
 from humanoid_walk_cli.robustness.cmd import add_robustness_parser, run_robustness_command
 from humanoid_walk_cli.tune.command import add_tune_parser, run_tune
+from humanoid_walk_cli.tune_gait import add_tune_gait_parser, run_tune_gait
 
 
 def _add_env_kwargs(parser: argparse.ArgumentParser) -> None:
@@ -40,7 +41,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="humanoid-walk",
         description="Train, watch and compare the humanoid walkers of the paper and their baselines.",
     )
-    sub = parser.add_subparsers(dest="command", required=True, metavar="{train,enjoy,compare,tune,ladder,robustness}")
+    commands = "{train,enjoy,compare,tune,tune-gait,ladder,robustness}"
+    sub = parser.add_subparsers(dest="command", required=True, metavar=commands)
 
     train = sub.add_parser("train", help="train one agent; logs/<algo>/<env>_<id>/ as rl-zoo3 lays it out")
     train.add_argument("--algo", required=True, help=f"one of: {', '.join(ALGOS)}")
@@ -192,6 +194,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     add_queue_arguments(comp)  # --storage/--study-name: the runs shared through an Optuna study
     add_tune_parser(sub)
+    add_tune_gait_parser(sub)
     add_ladder_parser(sub)
     add_robustness_parser(sub)
     _add_defaults_and_examples(parser, sub)
@@ -465,6 +468,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _enjoy(args)
         if args.command == "tune":
             return run_tune(args)
+        if args.command == "tune-gait":
+            return run_tune_gait(args)
         if args.command == "ladder":
             return run_ladder_command(args)
         if args.command == "robustness":
