@@ -116,8 +116,7 @@ class BalancedGait(FixedPolicy):
         # Nothing of the simulator's ground is read: the law senses it from the observation.
         self.sensing = ground_sensing.GroundSensing.of(sensing)
         self.gains = _gains_of(gains)
-        self.slip_gains = SLIPPERY_GAINS  # what the law switches to on a slip in the first step
-        self.ice_gains = ICE_GAINS  # ... and on one in mid-walk
+        self.slip_gains, self.ice_gains = SLIPPERY_GAINS, ICE_GAINS  # the law's, on a slip in the first step, later
         if read("control") != "pd":
             raise ValueError(
                 f"BalancedGait needs an env with control='pd' (joint servos with torque offsets), got "
@@ -139,7 +138,7 @@ class BalancedGait(FixedPolicy):
         if not (np.allclose(read("pd_kp"), kp) and np.allclose(read("pd_kd"), kd)):
             message = "the env's servo gains (pd_kp, pd_kd) differ from the gains' kp, kd, with which the controller"
             warnings.warn(f"{message} was tuned: make the env with BalancedGait.env_kwargs(gains)", stacklevel=2)
-        self._own_state: np.ndarray | None = None
+        self._own_state: np.ndarray | None = None  # a plain loop's (predict(obs) with no state)
         self._warned = False
 
     @staticmethod
