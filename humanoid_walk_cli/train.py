@@ -331,10 +331,7 @@ def execute(
     :param on_start: called once the agent is built, just before training starts
     :return: the run's summary (also in ``summary.json``)
     """
-    from stable_baselines3.common.callbacks import CheckpointCallback
-
-    from humanoid_walk_cli.progress import ProgressVecEnv, StopRequested
-    from humanoid_walk_sb3 import WalkingMetricsCallback, run_policy
+    from humanoid_walk_cli.progress import ProgressVecEnv
 
     config, spec = run.config, run.spec
     run.run_dir.mkdir(parents=True, exist_ok=True)
@@ -347,98 +344,136 @@ def execute(
     interval = decision_interval(venv)
     agent_steps = _budget(run, interval)
     tb_root = None if config.tensorboard_log is None else str(pathlib.Path(config.tensorboard_log) / config.env_id)
-    tb_name = f"{spec.name}_s{config.seed}"
     agent = spec.build(venv, run.settings, config.seed, tb_root)
-    model_path: str | None = None
-    curriculum: Any = None
-    metrics: WalkingMetrics | None = None
-    interrupted = False
     start = time.perf_counter()
     try:
         if spec.learner:
-            callback = WalkingMetricsCallback(interval_seconds=config.interval_seconds)
-            callbacks: list[Any] = [callback]
-            if run.settings.assist_curriculum is not None:
-                # Each level's walker is kept: the last model may have lost its walk at a level it could not learn.
-                kwargs = {"save_path": str(run.run_dir / "curriculum"), **run.settings.assist_curriculum}
-                curriculum = make_curriculum(kwargs)
-                callbacks.append(curriculum)
-            callbacks += make_callbacks(run.settings.callback)
-            if config.eval_freq > 0:
-                from humanoid_walk_cli.eval_curve import GreedyEvalCallback
-
-                eval_seed = None if config.seed is None else config.seed + EVAL_SEED_OFFSET
-                callbacks.append(
-                    GreedyEvalCallback(
-                        lambda: build_venv(run, 1, eval_seed, monitor=False),
-                        run.run_dir,
-                        config.eval_freq,
-                        config.eval_episodes,
-                        interval,
-                        eval_seed,
-                    )
-                )
-            if config.save_freq > 0:
-                # With VecNormalize, each checkpoint keeps its statistics too (rl_model_vecnormalize_<n>_steps.pkl).
-                every = max(config.save_freq // n_envs, 1)
-                callbacks.append(
-                    CheckpointCallback(every, str(run.run_dir), name_prefix="rl_model", save_vecnormalize=True)
-                )
-            try:
-                # Inside the try: a Ctrl-C right after the "training" notice still saves the model.
-                if on_start is not None:
-                    on_start()
-                agent.learn(total_timesteps=agent_steps, callback=callbacks, tb_log_name=tb_name)  # type: ignore[attr-defined]
-            except (KeyboardInterrupt, StopRequested):
-                interrupted = True
-            metrics = callback.metrics
-            model_path = str(run.run_dir / f"{config.env_id}.zip")
-            atomic_save(agent, model_path)  # a save cut short keeps the last model whole
-            if run.settings.normalize is not None:
-                # The running statistics the policy was trained on, where rl-zoo3 keeps them.
-                atomic_save(venv, stats_path(run.run_dir, config.env_id))
+            trained = _train_learner(run, agent, venv, agent_steps, interval, on_start)
         else:
-            per_env = max(1, math.ceil(agent_steps * interval / n_envs))
-            log_dir = None if tb_root is None else _tb_run_dir(tb_root, tb_name)
-            try:
-                if on_start is not None:
-                    on_start()
-                metrics = run_policy(agent, venv, per_env, log_dir, config.interval_seconds, True, config.seed)
-            except (KeyboardInterrupt, StopRequested):
-                interrupted = True
+            trained = _run_fixed_policy(run, agent, venv, agent_steps * interval, tb_root, on_start)
     finally:
         wall_time = time.perf_counter() - start
         progress.flush()
         venv.close()
-    reached = _curriculum_result(curriculum)
+    counts = progress.control_steps, agent_steps, wall_time
+    summary = _after_training(run, agent, trained, counts, report, should_stop)
+    write_intervals(run.run_dir / INTERVALS_FILE, trained.metrics.intervals if trained.metrics is not None else [])
+    write_summary(run.run_dir / SUMMARY_FILE, summary)
+    return summary
+
+
+def _after_training(run: PreparedRun, agent: Any, trained: _Trained, counts: tuple[int, int, float],
+                    report: Callable[[int], Any] | None, should_stop: Callable[[], bool] | None,
+                    ) -> RunSummary:  # fmt: skip
+    """The curriculum's level recorded, the evaluation and the ladder (unless interrupted), and the summary.
+
+    :param counts: control steps run, the agent-step budget, wall time (s)
+    """
+    config, metrics = run.config, trained.metrics
+    reached = _curriculum_result(trained.curriculum)
     if reached is not None:
         _record_reached(run, reached)
-    evaluation = None
-    if config.eval_steps > 0 and not interrupted:
+    evaluation, ladder = None, None
+    if config.eval_steps > 0 and not trained.interrupted:
         # A weaned agent is evaluated at the level its training ended at, not the one it started from.
         kp = None if reached is None else reached["final_kp"]
         evaluation = evaluate(run, agent, report, should_stop, assist_kp=kp)
-    ladder = None
-    if run.config.ladder_levels and not interrupted:
+    if config.ladder_levels and not trained.interrupted:
         ladder = ladder_after_training(run, agent, report, should_stop)
-    summary = RunSummary(
-        algo=spec.name,
+    return RunSummary(
+        algo=run.spec.name,
         env_id=config.env_id,
         seed=config.seed,
-        control_steps=progress.control_steps,
-        agent_steps=agent_steps,
-        wall_time=wall_time,
-        interrupted=interrupted,
+        control_steps=counts[0],
+        agent_steps=counts[1],
+        wall_time=counts[2],
+        interrupted=trained.interrupted,
         final_velocity=metrics.intervals[-1].forward_velocity if metrics and metrics.intervals else math.nan,
         train=summary_dict(metrics.summary()) if metrics is not None else {},
         evaluation=evaluation,
-        model_path=model_path,
+        model_path=trained.model_path,
         assist_curriculum=reached,
         ladder=ladder,
     )
-    write_intervals(run.run_dir / INTERVALS_FILE, metrics.intervals if metrics is not None else [])
-    write_summary(run.run_dir / SUMMARY_FILE, summary)
-    return summary
+
+
+@dataclass
+class _Trained:
+    """What training (or a fixed policy's run) left: its metrics, the saved model, the curriculum, a stop."""
+
+    metrics: WalkingMetrics | None
+    model_path: str | None = None
+    curriculum: Any = None
+    interrupted: bool = False
+
+
+def _train_learner(run: PreparedRun, agent: Any, venv: Any, agent_steps: int, interval: int,
+                   on_start: Callable[[], Any] | None) -> _Trained:  # fmt: skip
+    """``learn`` with the run's callbacks, then the model (and its normalisation statistics) saved atomically."""
+    from humanoid_walk_cli.progress import StopRequested
+    from humanoid_walk_sb3 import WalkingMetricsCallback
+
+    config = run.config
+    callback = WalkingMetricsCallback(interval_seconds=config.interval_seconds)
+    curriculum = None
+    if run.settings.assist_curriculum is not None:
+        # Each level's walker is kept: the last model may have lost its walk at a level it could not learn.
+        curriculum = make_curriculum({"save_path": str(run.run_dir / "curriculum"), **run.settings.assist_curriculum})
+    callbacks = [callback, *([curriculum] if curriculum is not None else []), *make_callbacks(run.settings.callback)]
+    callbacks += _evaluation_callbacks(run, interval)
+    interrupted = False
+    try:
+        # Inside the try: a Ctrl-C right after the "training" notice still saves the model.
+        if on_start is not None:
+            on_start()
+        tb_name = f"{run.spec.name}_s{config.seed}"
+        agent.learn(total_timesteps=agent_steps, callback=callbacks, tb_log_name=tb_name)
+    except (KeyboardInterrupt, StopRequested):
+        interrupted = True
+    model_path = str(run.run_dir / f"{config.env_id}.zip")
+    atomic_save(agent, model_path)  # a save cut short keeps the last model whole
+    if run.settings.normalize is not None:
+        # The running statistics the policy was trained on, where rl-zoo3 keeps them.
+        atomic_save(venv, stats_path(run.run_dir, config.env_id))
+    return _Trained(callback.metrics, model_path, curriculum, interrupted)
+
+
+def _evaluation_callbacks(run: PreparedRun, interval: int) -> list[Any]:
+    """The greedy evaluations while it trains (``--eval-freq``) and the checkpoints (``--save-freq``)."""
+    from stable_baselines3.common.callbacks import CheckpointCallback
+
+    config, out = run.config, []
+    if config.eval_freq > 0:
+        from humanoid_walk_cli.eval_curve import GreedyEvalCallback
+
+        eval_seed = None if config.seed is None else config.seed + EVAL_SEED_OFFSET
+
+        def make() -> Any:
+            return build_venv(run, 1, eval_seed, monitor=False)
+
+        out.append(GreedyEvalCallback(make, run.run_dir, config.eval_freq, config.eval_episodes, interval, eval_seed))
+    if config.save_freq > 0:
+        # With VecNormalize, each checkpoint keeps its statistics too (rl_model_vecnormalize_<n>_steps.pkl).
+        every = max(config.save_freq // int(run.settings.n_envs or 1), 1)
+        out.append(CheckpointCallback(every, str(run.run_dir), name_prefix="rl_model", save_vecnormalize=True))
+    return out
+
+
+def _run_fixed_policy(run: PreparedRun, agent: Any, venv: Any, control_steps: int, tb_root: str | None,
+                      on_start: Callable[[], Any] | None) -> _Trained:  # fmt: skip
+    """A fixed policy run for the budget's control steps (no model to save)."""
+    from humanoid_walk_cli.progress import StopRequested
+    from humanoid_walk_sb3 import run_policy
+
+    config = run.config
+    per_env = max(1, math.ceil(control_steps / int(run.settings.n_envs or 1)))
+    log_dir = None if tb_root is None else _tb_run_dir(tb_root, f"{run.spec.name}_s{config.seed}")
+    try:
+        if on_start is not None:
+            on_start()
+        return _Trained(run_policy(agent, venv, per_env, log_dir, config.interval_seconds, True, config.seed))
+    except (KeyboardInterrupt, StopRequested):
+        return _Trained(None, interrupted=True)
 
 
 def evaluate(

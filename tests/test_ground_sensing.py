@@ -3,6 +3,8 @@ slippery ground within the first step and not on the nominal one, and bad settin
 
 from __future__ import annotations
 
+import pathlib
+
 import gymnasium as gym
 import numpy as np
 import pytest
