@@ -54,7 +54,8 @@ def _base(start: BalancedGaitGains, name: str, index: int | None) -> float:
 
 
 def bounds(start: BalancedGaitGains) -> np.ndarray:
-    """The coordinates' bounds around ``start`` (0 there), shape (n, 2), in the search's units."""
+    """The coordinates' bounds around ``start`` (0 there), shape (n, 2), in the search's units (:func:`to_gains`
+    clips to them)."""
     return np.array([[(lo - _base(start, n, i)) / u, (hi - _base(start, n, i)) / u] for n, i, u, lo, hi in COORDINATES])
 
 
@@ -233,9 +234,11 @@ def search_stride(start: BalancedGaitGains, search: StrideSearch, log: Callable[
     :return: the best candidate's settings and score (each on its own generation's seeds)
     """
     scored = evaluate_candidate or score_candidate
-    box = bounds(start)
-    es = cmaes.SepCMA(mean=np.clip(np.zeros(len(box)), box[:, 0], box[:, 1]), sigma=search.sigma, bounds=box,
-                      seed=search.rng, population_size=search.popsize)  # fmt: skip
+    # No bounds for the CMA-ES itself: a candidate beyond a setting's bound is clipped to it (to_gains), so a
+    # setting that starts at its bound (swing_comp, step_width, the integral term: 0) stays there for about half
+    # the candidates. Bounds passed to SepCMA resample inside them instead, which moved every candidate off those.
+    es = cmaes.SepCMA(mean=np.zeros(len(COORDINATES)), sigma=search.sigma, seed=search.rng,
+                      population_size=search.popsize)  # fmt: skip
     best, best_score = start, -math.inf
     for generation in range(search.generations):
         seeds, told = search.generation_seeds(generation), []
