@@ -273,7 +273,8 @@ ALGOS: dict[str, AlgoSpec] = {
             True,
             _sb3_builder("tree_agents.dagger.DAgger", "MlpPolicy"),
             "tree_agents.dagger.DAgger",
-            env_ids=("HumanoidWalk-v1", "HumanoidWalkSlippery-v1"),  # its teachers act in v1 with control="pd"
+            # its teachers need the humanoid17_v1 body and control="pd": v1 with its YAML's servos, or v2 as registered
+            env_ids=("HumanoidWalk-v1", "HumanoidWalkSlippery-v1", "HumanoidWalk-v2", "HumanoidWalkSlippery-v2"),
         ),
     )
 }

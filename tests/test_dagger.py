@@ -5,6 +5,7 @@ and PPO with the same actions; bad arguments are refused by name."""
 from __future__ import annotations
 
 import pathlib
+import warnings
 
 import gymnasium as gym
 import numpy as np
@@ -225,6 +226,13 @@ def test_the_residual_teacher_is_the_shipped_residual_walker():
 def test_the_yaml_entry_is_balanced_gaits_env():
     entries = yaml.safe_load((ROOT / "tree_agents" / "hyperparams" / "dagger.yml").read_text())
     assert entries["HumanoidWalk-v1"]["env_kwargs"] == BalancedGait.env_kwargs()
+    # v2 as registered is BalancedGait's env: no servo-gain warning, no aid, and the CLI's default env id.
+    assert entries["HumanoidWalk-v2"]["env_kwargs"] == {}
+    env = gym.make("HumanoidWalk-v2")
+    assert env.unwrapped.control == "pd" and not env.unwrapped.balance_assist
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UserWarning)
+        BalancedGait(env)
 
 
 def test_the_shipped_student_walks_through_enjoy_with_no_controller(monkeypatch):

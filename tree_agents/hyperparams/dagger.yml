@@ -30,3 +30,11 @@ HumanoidWalk-v1-residual:
 
 HumanoidWalkSlippery-v1:
   <<: *humanoid_v1
+
+# v2 as registered is BalancedGait's env (pd servos with its gains, no aid): the same settings, no env_kwargs.
+HumanoidWalk-v2: &humanoid_v2
+  <<: *humanoid_v1
+  env_kwargs: {}
+
+HumanoidWalkSlippery-v2:
+  <<: *humanoid_v2
