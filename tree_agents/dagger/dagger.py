@@ -29,6 +29,7 @@ from stable_baselines3.common.policies import ActorCriticPolicy, BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback
 from stable_baselines3.common.utils import safe_mean
 
+from humanoid_walk_env.checks import check_fraction, check_int
 from humanoid_walk_env.seeds import refuse_held_out
 from tree_agents.dagger.collector import MixedCollector, RoundRollout
 from tree_agents.dagger.dataset import LabelledStates
@@ -40,21 +41,6 @@ SelfDAgger = TypeVar("SelfDAgger", bound="DAgger")
 
 #: Reset seeds of the greedy evaluation that keeps the best student (not held out: it chooses).
 DEFAULT_EVAL_SEEDS = (500, 501, 502)
-
-
-def check_beta(beta: Any, name: str = "beta") -> float:
-    """``beta`` as a float in [0, 1], or ValueError naming ``name``."""
-    if isinstance(beta, bool) or not isinstance(beta, (int, float, np.integer, np.floating)):
-        raise ValueError(f"{name} must be a number in [0, 1], got {beta!r}")
-    if not (math.isfinite(beta) and 0.0 <= beta <= 1.0):
-        raise ValueError(f"{name} must be a number in [0, 1], got {beta!r}")
-    return float(beta)
-
-
-def _positive_int(value: Any, name: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
-    return int(value)
 
 
 class DAgger(BaseAlgorithm):
@@ -124,17 +110,17 @@ class DAgger(BaseAlgorithm):
             seed=seed,
             supported_action_spaces=(gym.spaces.Box,),
         )
-        self.steps_per_round = _positive_int(steps_per_round, "steps_per_round")
-        self.beta_decay = check_beta(beta_decay, "beta_decay")
+        self.steps_per_round = check_int("steps_per_round", steps_per_round, 1)
+        self.beta_decay = check_fraction("beta_decay", beta_decay)
         if beta_schedule is not None and not callable(beta_schedule):
             raise ValueError(f"beta_schedule must be a callable round -> beta in [0, 1] or None, got {beta_schedule!r}")
         self.beta_schedule = beta_schedule
-        self.n_epochs = _positive_int(n_epochs, "n_epochs")
-        self.batch_size = _positive_int(batch_size, "batch_size")
+        self.n_epochs = check_int("n_epochs", n_epochs, 1)
+        self.batch_size = check_int("batch_size", batch_size, 1)
         self.eval_seeds = tuple(int(s) for s in (eval_seeds or ()))
         refuse_held_out(self.eval_seeds, "eval_seeds")
         self.eval_env = eval_env
-        self.eval_max_steps = None if eval_max_steps is None else _positive_int(eval_max_steps, "eval_max_steps")
+        self.eval_max_steps = None if eval_max_steps is None else check_int("eval_max_steps", eval_max_steps, 1)
         self.teacher_spec = teacher if isinstance(teacher, (str, dict)) else None
         self.teacher = None
         if _init_setup_model:
@@ -170,7 +156,7 @@ class DAgger(BaseAlgorithm):
         :raises ValueError: a schedule that returns a value outside [0, 1]
         """
         if self.beta_schedule is not None:
-            return check_beta(self.beta_schedule(round_index), f"beta_schedule({round_index})")
+            return check_fraction(f"beta_schedule({round_index})", self.beta_schedule(round_index))
         return self.beta_decay**round_index
 
     # ---------------------------------------------------------------- student
