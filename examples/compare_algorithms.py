@@ -27,7 +27,6 @@ from baselines import HandCodedGait, RandomAgent, sb3
 from humanoid_walk_env.wrappers import PostureActions
 from humanoid_walk_sb3 import WalkingMetricsCallback, run_policy
 from tree_agents import NNDelayedQ, PartitionTreeQ
-from tree_agents.nn_delayed_q.make_env import wrap_for_nn_delayed_q
 
 ZOO_KEYS = ("n_timesteps", "policy", "env_wrapper", "env_kwargs", "n_envs")
 
@@ -60,7 +59,7 @@ AGENTS = {
     "random": (unwrapped, lambda env, env_id, seed: RandomAgent(env, seed=seed), False),
     "hand-coded": (unwrapped, lambda env, env_id, seed: HandCodedGait(env), False),
     "tree-q": (postures, tree_q, True),
-    "nn-delayed-q": (wrap_for_nn_delayed_q, nn_delayed_q, True),
+    "nn-delayed-q": (unwrapped, nn_delayed_q, True),  # acts on the joint targets, builds its own training env
     "dqn": (postures, lambda env, env_id, seed: sb3.build_model("dqn", env_id, env=env, seed=seed), True),
     "ppo": (unwrapped, lambda env, env_id, seed: sb3.build_model("ppo", env_id, env=env, seed=seed), True),
 }
@@ -87,7 +86,7 @@ def main() -> None:
                 metrics = run_policy(agent, env, args.control_steps, interval_seconds=5.0, seed=args.seed)
             eval_env = wrap(Monitor(gym.make(env_id, balance_assist=True)))
             if learns:
-                agent.set_env(eval_env)  # NNDelayedQ installs its nets as the fresh env's controller
+                agent.set_env(eval_env)
             reward, _ = evaluate_policy(agent, eval_env, n_eval_episodes=1, deterministic=True)
             greedy = run_policy(agent, eval_env, 1000, seed=args.seed + 1).summary()
             curve = metrics.intervals

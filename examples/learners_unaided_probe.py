@@ -20,6 +20,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv
 import humanoid_walk_env  # noqa: F401  (registers the ids)
 from baselines import BalancedGait
 from baselines.gait_commands import WIDE_SPEEDS, wrap_gait_commands
+from humanoid_walk_sb3 import run_policy
 from tree_agents import NNDelayedQ, PartitionTreeQ
 from tree_agents.nn_delayed_q.make_env import wrap_commands_for_nn_delayed_q
 
@@ -92,7 +93,7 @@ def main() -> None:
         evaluate(model, venv, venv.action_space.n, "tree-q")
         print(model.export_text(decimals=2))
     else:
-        venv = DummyVecEnv([make_nets_env])
+        venv = DummyVecEnv([make_nets_env])  # read for its settings: the agent acts on the env beneath
         model = NNDelayedQ(
             "NNDelayedQPolicy", venv, seed=0, net_inputs="balance", hidden_sizes=(32, 16), phase_encoding="sincos",
             imitation_chunk_size=3000, imitation_gradient_steps=300, delay=3, gamma=0.9, walking_metrics=False,
@@ -100,8 +101,10 @@ def main() -> None:
         model.learn(args.budget, imitation_fraction=0.7)
         print(f"trained in {time.time() - start:.0f} s; held-out relative error of the last chunk:")
         print(np.round(model.imitation_history[-1][2], 3))
-        evaluate(model, venv, venv.action_space.n, "nets alone", greedy=False)
-        evaluate(model, venv, venv.action_space.n, "nets + delayed Q")
+        for label, policy in (("nets alone", model.nets_alone()), ("nets + delayed Q", model)):
+            for seed in EVAL_RESETS:
+                metrics = run_policy(policy, model.get_env(), 1000, seed=seed)
+                print(f"{label} reset {seed}: {metrics.summary().mean_distance:.2f} m/episode")
 
 
 if __name__ == "__main__":

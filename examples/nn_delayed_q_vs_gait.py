@@ -101,13 +101,16 @@ def measure(env_id: str, assist: bool, budget: int, seed: int, setting: str, eva
     env = make_env(env_id, assist, coordinated)
     results["teacher"] = summary_row(run_policy(FixedAction(unit), env, eval_steps, seed=1000 + seed))
     env.close()
-    for name, policy in (("nets", FixedAction(unit)), ("nets+Q", model)):
-        env = make_env(env_id, assist, coordinated)
-        env.controller = model.make_controller()
-        results[name] = summary_row(run_policy(policy, env, eval_steps, seed=1000 + seed))
-        if name == "nets":
-            results["nets_target_drift_rad"] = target_drift(env, unit, seed=1000 + seed)
-        env.close()
+    # The nets alone: this script's own wrapper with the nets as its controller, at scale 1.0 (the drift is read there).
+    env = make_env(env_id, assist, coordinated)
+    env.controller = model.make_controller()
+    results["nets"] = summary_row(run_policy(FixedAction(unit), env, eval_steps, seed=1000 + seed))
+    results["nets_target_drift_rad"] = target_drift(env, unit, seed=1000 + seed)
+    env.close()
+    # The agent itself acts on the plain env (its joint action; clock and scales in predict's state).
+    env = gym.make(env_id, balance_assist=assist)
+    results["nets+Q"] = summary_row(run_policy(model, env, eval_steps, seed=1000 + seed))
+    env.close()
     return results
 
 

@@ -31,7 +31,6 @@ class Agent(Protocol):
 Builder = Callable[["VecEnv", RunSettings, "int | None", "str | None"], Agent]
 
 POSTURES = {"humanoid_walk_env.wrappers.PostureActions": {"decision_interval": 5}}
-NN_WRAPPER = "tree_agents.nn_delayed_q.make_env.wrap_for_nn_delayed_q"
 
 
 @dataclass(frozen=True)
@@ -259,7 +258,7 @@ ALGOS: dict[str, AlgoSpec] = {
             "nn-delayed-q",
             "NN + delayed Q (NNDelayedQ)",
             ("tree_agents", "nn_delayed_q.yml"),
-            [NN_WRAPPER],
+            None,  # the plain env: NNDelayedQ acts with its joint action and builds its own training env
             True,
             # The CLI adds the walking-metrics callback to every learner itself: not a second one.
             _sb3_builder("tree_agents.NNDelayedQ", "NNDelayedQPolicy", {"walking_metrics": False}),

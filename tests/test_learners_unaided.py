@@ -40,7 +40,12 @@ def test_v1_entries_stand_on_balanced_gait_with_no_aid(path):
         env_kwargs.pop("healthy_reward", None)  # an older reward for staying up (WalkingReward replaces it)
         assert env_kwargs == BalancedGait.env_kwargs(), (path, env_id)
         ((wrapper, kwargs),) = entries[env_id]["env_wrapper"][0].items()
-        assert wrapper.endswith(("wrap_gait_commands", "wrap_commands_for_nn_delayed_q"))
+        if wrapper.endswith("WalkingReward"):
+            # NNDelayedQ acts on the plain env (the reward under it) and steers BalancedGait from its own arguments.
+            entry = entries[env_id]
+            kwargs = {"controller": entry["teacher"], "commands": entry["commands"], "reward": kwargs}
+        else:
+            assert wrapper.endswith("wrap_gait_commands")
         assert kwargs["controller"] == "balanced"
         # The floor (issue 18): command 0 is BalancedGait's own default on either ground, and a fall costs.
         assert kwargs["commands"] == "sustainable" and kwargs["reward"]["fall_penalty"] > 0
@@ -126,4 +131,5 @@ def test_nn_delayed_q_with_a_balanced_gait_teacher_runs_both_phases():
     moving = first > 1e-6  # a label the teacher never changes scores 0 at once
     assert np.all(last[moving] < first[moving])
     assert np.count_nonzero(model.q_table) > 0
-    assert type(model.get_env().get_attr("controller")[0]).__name__ == "NetCommandController"
+    # The nets drove phase 2 in the agent's own training env; the env it acts on holds no controller of it.
+    assert model._training_env.nets_share == 1.0 and not model.get_env().has_attr("controller")

@@ -11,7 +11,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 import humanoid_walk_env  # noqa: F401  (registers the ids)
-from humanoid_walk_env.wrappers import SAGITTAL_LEG_JOINTS, ScaledControllerActions
+from humanoid_walk_env.wrappers import SAGITTAL_LEG_JOINTS, ControllerCommandActions, ScaledControllerActions
 from tree_agents.nn_delayed_q import NNDelayedQ, wrap_for_nn_delayed_q
 from tree_agents.tuned import tuned_entry, tuned_setup
 
@@ -33,10 +33,12 @@ class CountSteps(BaseCallback):
         self.ended = True
 
 
-def scaled_wrapper(env: gym.Env) -> ScaledControllerActions:
-    while not isinstance(env, ScaledControllerActions):
+def wrapper_chain(env: gym.Env) -> list[gym.Env]:
+    chain = [env]
+    while isinstance(env, gym.Wrapper):
         env = env.env
-    return env
+        chain.append(env)
+    return chain
 
 
 def scalar_tags(log_dir: Path) -> set[str]:
@@ -88,8 +90,10 @@ def test_phase_two_runs_and_logs(trained):
     # The Q-learner was updated, from its all-zero start.
     assert np.count_nonzero(model.q_table) > 0
     assert model.q_table.shape == (model.encoder.n_states, 6, 3)
-    # Phase 2 drove the env with the nets, not the teacher.
-    assert scaled_wrapper(model.get_env().envs[0]).controller.nets is model.policy.nets
+    # Phase 2 drove the agent's own training env with the nets; the env it was given holds nothing of it.
+    assert model._training_env is not None and model._training_env.nets_share == 1.0
+    for layer in wrapper_chain(model.get_env().envs[0]):
+        assert not isinstance(layer, (ScaledControllerActions, ControllerCommandActions))
     tags = scalar_tags(log_dir)
     for joint in SAGITTAL_LEG_JOINTS:
         assert f"imitation/{joint}_mse" in tags
@@ -101,12 +105,14 @@ def test_phase_two_runs_and_logs(trained):
 def rollout(model: NNDelayedQ, env: gym.Env, seed: int, n_steps: int) -> tuple[np.ndarray, np.ndarray]:
     obs, _ = env.reset(seed=seed)
     observations, actions = [], []
+    state, start = None, True
     for _ in range(n_steps):
-        action, _ = model.predict(obs, deterministic=True)
+        action, state = model.predict(obs, state, np.array([start]), deterministic=True)
         observations.append(obs.copy())
         actions.append(np.asarray(action).copy())
         obs, _, terminated, truncated, _ = env.step(action)
-        if terminated or truncated:
+        start = terminated or truncated
+        if start:
             obs, _ = env.reset()
     return np.array(observations), np.array(actions)
 
@@ -115,37 +121,39 @@ def test_save_load_gives_identical_actions(trained, tmp_path):
     model, _, _ = trained
     path = tmp_path / "nn_delayed_q.zip"
     model.save(path)
-    loaded = NNDelayedQ.load(path, env=wrap_for_nn_delayed_q("HumanoidWalkSlippery-v0"))
+    loaded = NNDelayedQ.load(path, env=gym.make("HumanoidWalkSlippery-v0"))
     np.testing.assert_array_equal(loaded.q_table, model.q_table)
     assert loaded.imitation_done and loaded.delay == 5
     assert loaded.policy.nets is not model.policy.nets
     np.testing.assert_array_equal(loaded.policy.nets.max_steps, model.policy.nets.max_steps)
-    # Two fresh envs, one driven by the saved nets, one by the loaded ones (installed by load):
-    # the same seed then gives the same walk, scale choice by scale choice.
-    env_a = wrap_for_nn_delayed_q("HumanoidWalkSlippery-v0")
-    env_a.controller = model.make_controller()
-    env_b = loaded.get_env().envs[0]
-    assert scaled_wrapper(env_b).controller.nets is loaded.policy.nets
-    obs_a, act_a = rollout(model, env_a, seed=3, n_steps=300)
-    obs_b, act_b = rollout(loaded, env_b, seed=3, n_steps=300)
+    # Two fresh plain envs, one driven by the saved model, one by the loaded one: the same seed then gives
+    # the same walk, joint action by joint action.
+    obs_a, act_a = rollout(model, gym.make("HumanoidWalkSlippery-v0"), seed=3, n_steps=300)
+    obs_b, act_b = rollout(loaded, gym.make("HumanoidWalkSlippery-v0"), seed=3, n_steps=300)
     np.testing.assert_array_equal(act_a, act_b)
     np.testing.assert_array_equal(obs_a, obs_b)
-    assert len(np.unique(act_a.reshape(len(act_a), -1), axis=0)) > 1  # the table is really consulted
-    features = loaded.reader.features(obs_a, obs_a[:, -1])
+    assert act_a.shape == (300, 17)  # the env's own joint action
+    features = loaded.reader.features(obs_a, np.zeros(len(obs_a)))
     np.testing.assert_array_equal(loaded.policy.nets.predict_steps(features), model.policy.nets.predict_steps(features))
-    # A loaded model predicts without any env, from the saved table alone.
+    # Loaded without an env it has no teacher yet (the teacher reads the body): set_env brings it.
     bare = NNDelayedQ.load(path)
-    np.testing.assert_array_equal(bare.predict(obs_a, deterministic=True)[0], act_a)
+    with pytest.raises(ValueError, match="set_env"):
+        bare.predict(obs_a[0], deterministic=True)
+    bare.set_env(gym.make("HumanoidWalkSlippery-v0"))
+    _, act_c = rollout(bare, gym.make("HumanoidWalkSlippery-v0"), seed=3, n_steps=50)
+    np.testing.assert_array_equal(act_c, act_a[:50])
 
 
 def test_zero_table_breaks_ties_at_random_when_exploring_and_to_scale_one_when_greedy():
     model = NNDelayedQ("NNDelayedQPolicy", "HumanoidWalk-v0", seed=0)
-    obs = model.get_env().reset()
-    greedy = np.array([model.predict(obs, deterministic=True)[0] for _ in range(5)])
+    view = model.actor.observation(model.get_env().reset(), model.actor.initial_state(1))
+    greedy = np.array([model.policy.greedy_action(view) for _ in range(5)])
     assert np.all(greedy == model.unit_action)  # 1.0 is scales[1]
-    model.exploration_rate = 0.0
-    explored = np.array([model.predict(obs, deterministic=False)[0] for _ in range(200)])
+    explored = np.array([model._explore(view, 0.0) for _ in range(200)])
     assert set(np.unique(explored)) == {0, 1, 2}
+    # predict holds the decision in its state: greedy, every joint at scale 1.0 (the nets unchanged).
+    _, state = model.predict(model.get_env().reset(), deterministic=True)
+    assert np.all(state[2] == model.unit_action)
 
 
 def test_options_past_the_paper_run():
@@ -159,7 +167,7 @@ def test_options_past_the_paper_run():
         imitation_chunk_size=300,
         walking_metrics=False,
     )
-    assert model.action_space == gym.spaces.Discrete(3**6)
+    assert model.decision_space == gym.spaces.Discrete(3**6)
     assert model.reader.n_inputs == 10
     model.learn(1200, imitation_fraction=0.5)
     assert model.imitation_done
@@ -188,7 +196,7 @@ def test_balance_inputs_and_a_richer_state_run_both_phases():
     # The paper's nets keep their 9 inputs beside the option.
     paper = NNDelayedQ("NNDelayedQPolicy", "HumanoidWalk-v0", net_inputs="paper", _init_setup_model=True)
     assert paper.reader.n_inputs == 9
-    obs = model.get_env().reset()
+    obs = model.actor.observation(model.get_env().reset(), model.actor.initial_state(1))
     states = model.encoder.encode(obs)
     assert np.all((0 <= states) & (states < model.encoder.n_states))
 
@@ -230,9 +238,8 @@ def test_a_wrapped_env_must_agree_with_the_arguments():
 def test_hyperparameter_file_builds_the_model(env_id):
     entry = tuned_entry("nn-delayed-q", env_id)
     assert entry["n_timesteps"] >= 1000
-    ((wrapper_path, _),) = entry["env_wrapper"][0].items()
-    assert wrapper_path == "tree_agents.nn_delayed_q.make_env.wrap_for_nn_delayed_q"
-    model_kwargs, env = tuned_setup("nn-delayed-q", env_id, seed=0)  # the entry's env: aid on, wrapped
+    assert entry["env_wrapper"] == []  # the plain env: the agent builds its own training env
+    model_kwargs, env = tuned_setup("nn-delayed-q", env_id, seed=0)  # the entry's env: aid on
     assert env.get_attr("balance_assist") == [True]
     model = NNDelayedQ(env=env, **model_kwargs)
     assert model.delay == entry["delay"] and model.phase_encoding == entry["phase_encoding"]
@@ -256,7 +263,7 @@ def test_target_nets_cannot_drift_over_a_cycle():
     # Each step is f(next phase) - f(phase): over a whole cycle they telescope to zero, so the
     # integrated targets return to where the cycle began, whatever the nets' error.
     controller = model.make_controller()
-    obs = model.get_env().reset()[0, :-1]
+    obs = model.get_env().reset()[0]
     steps = np.array([controller.propose(obs, k / model.cycle_steps) for k in range(model.cycle_steps)])
     np.testing.assert_allclose(steps[:, model.joint_index].sum(axis=0), 0.0, atol=1e-9)
     assert np.abs(steps[:, model.joint_index]).max() > 1e-3  # and they do move the joints
@@ -291,7 +298,7 @@ def test_a_feedback_teacher_behind_commands_runs_both_phases_and_saves(tmp_path)
         walking_metrics=False,
     )
     n_commands = len(model.commands)
-    assert model.action_space == gym.spaces.Discrete(n_commands)
+    assert model.decision_space == gym.spaces.Discrete(n_commands)
     assert model.q_table.shape == (model.encoder.n_states, 1, n_commands)
     # sin/cos? no: linear phase (1) + contacts (2) + 6 joint angles + 8 balance entries + 2 command values
     assert model.reader.n_inputs == 1 + 2 + 6 + 8 + 2
@@ -301,17 +308,19 @@ def test_a_feedback_teacher_behind_commands_runs_both_phases_and_saves(tmp_path)
     first, last = model.imitation_history[0][2], model.imitation_history[-1][2]
     assert np.all(last < 0.5 * first)
     assert np.count_nonzero(model.q_table) > 0
-    # The nets drive the walk now: with the aid they walk on.
-    controller = model.get_env().get_attr("controller")[0]
-    assert type(controller).__name__ == "NetCommandController"
+    # The nets drive the walk on a plain env (its own joint action, the clock in predict's state): with the aid
+    # they walk on.
     venv = model.get_env()
-    obs = venv.reset()
-    for _ in range(60):
-        obs, _, dones, infos = venv.step(model.predict(obs, deterministic=True)[0])
-        assert not dones[0]
+    obs, state, starts = venv.reset(), None, np.array([True])
+    for _ in range(600):  # 60 decisions of 10 control steps
+        action, state = model.predict(obs, state, starts, deterministic=True)
+        obs, _, starts, infos = venv.step(action)
+        assert not starts[0]
     assert infos[0]["x_position"] > 5.0
     model.save(tmp_path / "cmd.zip")
     loaded = NNDelayedQ.load(tmp_path / "cmd.zip", env=venv)
-    np.testing.assert_array_equal(loaded.predict(obs, deterministic=True)[0], model.predict(obs, deterministic=True)[0])
+    np.testing.assert_array_equal(
+        loaded.predict(obs, state, deterministic=True)[0], model.predict(obs, state, deterministic=True)[0]
+    )
     with pytest.raises(ValueError, match="scales"):
         NNDelayedQ("NNDelayedQPolicy", wrap_commands_for_nn_delayed_q("HumanoidWalk-v0", "hand-coded"), scales=(1.0,))

@@ -91,9 +91,9 @@ def test_compare_runs_the_protocol_after_training(tmp_path):
 
 
 def test_a_learner_acts_in_every_perturbed_episode_not_only_the_nominal_one():
-    """NNDelayedQ acts through its env's controller (its nets inside ControllerCommandActions): each fresh,
-    perturbed env must get the nets, so every trial equals the shipped walker built on that very env, and
-    differs from BalancedGait, its teacher, alone there."""
+    """A learner acts in every fresh, perturbed env (NNDelayedQ with its nets, carried in predict's state, not in
+    the env): every trial equals the shipped walker built on that very env, and differs from BalancedGait, its
+    teacher, alone there."""
     from humanoid_walk_cli.envs import make_env
     from humanoid_walk_cli.ladder.command import agent_source
     from humanoid_walk_cli.robustness.runner import AgentSpec, run_episode, seed_results

@@ -8,7 +8,8 @@ import pytest
 import humanoid_walk_env  # noqa: F401  (registers the ids)
 from tree_agents.tuned import ALGO_CLASSES, algo_class, n_timesteps, tuned_entry, tuned_setup
 
-DISCRETE = {"tree-q": gym.spaces.Discrete, "dqn": gym.spaces.Discrete, "nn-delayed-q": gym.spaces.MultiDiscrete,
+# NNDelayedQ acts on the plain env (its joint action); its scale decisions are its own (``decision_space``).
+DISCRETE = {"tree-q": gym.spaces.Discrete, "dqn": gym.spaces.Discrete, "nn-delayed-q": gym.spaces.Box,
             "ppo": gym.spaces.Box}  # fmt: skip
 
 

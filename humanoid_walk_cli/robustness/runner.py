@@ -2,8 +2,7 @@
 nothing it reads at construction tells it the perturbation), then acts in a fresh env per perturbed episode.
 
 A learner is handed each fresh env with ``set_env`` before it acts there, as ``train``'s evaluation, the ladder
-and ``compare`` do: a learner that acts through its env's controller (NNDelayedQ's nets inside
-``ControllerCommandActions``) would otherwise be measured with the env's own controller, its teacher."""
+and ``compare`` do (SB3's way to point a model at an env; no learner here writes anything into it)."""
 
 from __future__ import annotations
 

@@ -28,7 +28,7 @@ from humanoid_walk_sb3 import run_policy
 
 #: Sampled keys that are arguments of the env wrapper rather than of the algorithm, per algo:
 #: NNDelayedQ takes its scale set from the ScaledControllerActions wrapper it runs in.
-WRAPPER_KEYS: dict[str, tuple[str, ...]] = {"nn-delayed-q": ("scales",)}
+WRAPPER_KEYS: dict[str, tuple[str, ...]] = {}  # NNDelayedQ takes its scales as its own argument
 #: The user attributes a finished trial carries.
 HYPERPARAMS_ATTR = "hyperparams"
 WRAPPER_ATTR = "env_wrapper"

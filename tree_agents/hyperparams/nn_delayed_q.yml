@@ -1,13 +1,13 @@
 # NNDelayedQ hyperparameters in rl-baselines3-zoo's format (one entry per env id).
-# The env is wrapped in ScaledControllerActions with the hand-coded gait as teacher
-# (tree_agents.nn_delayed_q.make_env.wrap_for_nn_delayed_q): one agent step is one 60 Hz control step,
-# the paper's rate. n_timesteps covers both phases: imitation_fraction of it for imitating the gait
+# The env is the plain env (env_wrapper: no action wrapper): NNDelayedQ acts with the env's own joint action and
+# trains in its own decision env (tree_agents.nn_delayed_q.training_env), the hand-coded gait as teacher on v0;
+# one decision per decision_interval control steps (v0: 1, each 60 Hz control step, the paper's rate). n_timesteps covers both phases: imitation_fraction of it for imitating the gait
 # (less if the nets reach imitation_threshold first), the rest for the delayed Q-learner.
 # These are the paper's settings but for the two measured fixes at the end (net_output: target and
 # phase_encoding: sincos: the nets alone then walk at 1.23 m/s where the paper's drift to 0.07, see the
 # README); `--hyperparams net_output:step phase_encoding:linear` gives the paper's agent. The options are
 #   phase_encoding: sincos          (the nets see sin/cos of the phase: no jump at the cycle's wrap)
-#   coordinated: true               (under env_wrapper: one Q over the 3^6 joint scale choices)
+#   coordinated: true               (one Q over the 3^6 joint scale choices)
 #   lean_thresholds: [-0.1, 0.1]    (the torso's pitch in the Q-state)
 #   net_output: target              (nets give the gait's target at a phase, from the phase alone; the
 #                                    step is a difference of two phases, so the targets cannot drift)
@@ -16,10 +16,9 @@
 HumanoidWalk-v0: &humanoid
   n_timesteps: !!float 3e4
   policy: 'NNDelayedQPolicy'
-  env_wrapper:
-    - tree_agents.nn_delayed_q.make_env.wrap_for_nn_delayed_q:
-        coordinated: false
-        decision_interval: 1
+  env_wrapper: []
+  coordinated: false
+  decision_interval: 1
   env_kwargs:
     balance_assist: true
   learning_rate: 0.1
@@ -41,7 +40,7 @@ HumanoidWalk-v0: &humanoid
 HumanoidWalkSlippery-v0:
   <<: *humanoid
 
-# v1 (body humanoid17_v1), no aid: the teacher is BalancedGait (make_env.wrap_commands_for_nn_delayed_q).
+# v1 (body humanoid17_v1), no aid: the teacher is BalancedGait (teacher: balanced, its commands the decisions).
 # Phase 1: nets (32-16 sigmoid, the balance inputs and the command) learn its pd targets and torque offsets
 # of the six sagittal joints, its state machine still the clock; phase 2: delayed Q picks its command every 10
 # control steps from the "sustainable" set (command 0 = BalancedGait's default, i.e. the nets unchanged), under
@@ -51,11 +50,11 @@ HumanoidWalk-v1: &humanoid_v1
   <<: *humanoid
   n_timesteps: !!float 3e3
   env_wrapper:
-    - tree_agents.nn_delayed_q.make_env.wrap_commands_for_nn_delayed_q:
-        controller: balanced
-        commands: sustainable
-        decision_interval: 10
-        reward: {target_speed: 1.5, fall_penalty: 100.0}
+    - humanoid_walk_env.wrappers.WalkingReward: {target_speed: 1.5, fall_penalty: 100.0}
+  coordinated: null
+  teacher: balanced
+  commands: sustainable
+  decision_interval: 10
   env_kwargs: &balanced_env
     # BalancedGait.env_kwargs() (tests/test_learners_unaided.py keeps them equal): pd servos, no aid
     balance_assist: false
@@ -76,8 +75,4 @@ HumanoidWalk-v1: &humanoid_v1
 HumanoidWalkSlippery-v1:
   <<: *humanoid_v1
   env_wrapper:
-    - tree_agents.nn_delayed_q.make_env.wrap_commands_for_nn_delayed_q:
-        controller: balanced
-        commands: sustainable
-        decision_interval: 10
-        reward: {target_speed: 0.8, fall_penalty: 100.0}
+    - humanoid_walk_env.wrappers.WalkingReward: {target_speed: 0.8, fall_penalty: 100.0}

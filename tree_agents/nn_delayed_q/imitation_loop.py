@@ -59,7 +59,7 @@ def run_imitation(
     valid = np.ones(n_envs, dtype=bool)
     if commanded:
         # The wrapper reports the teacher's every control step (observation, action) in info.
-        ctx.env.env_method("set_wrapper_attr", "record_controller", True)
+        ctx.env.record = True
     try:
         while ctx.num_timesteps() < budget_end:
             if commanded:
@@ -84,7 +84,7 @@ def run_imitation(
                     return True, True
     finally:
         if commanded:
-            ctx.env.env_method("set_wrapper_attr", "record_controller", False)
+            ctx.env.record = False
     # The budget ran out mid-chunk: train on what is left rather than waste it (with a budget
     # below one chunk this is the only training, and it sets the nets' output range).
     if phase.n_pending > 0:

@@ -1,11 +1,10 @@
-"""Wrap a HumanoidWalk env for NNDelayedQ (ScaledControllerActions with the hand-coded gait as the
-teacher and first controller, the cycle phase appended to the observation), and read back what a
-wrapped env brings: its action set, cycle and teacher."""
+"""NNDelayedQ's old training wrappers (ScaledControllerActions with the hand-coded gait, ControllerCommandActions
+with a feedback teacher), still built here for code that drives such a wrapper itself, and read back for their
+settings: NNDelayedQ itself acts on the env beneath (``plain_env``) and never writes into a wrapper."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
@@ -101,128 +100,76 @@ def wrap_commands_for_nn_delayed_q(
     )
 
 
-def is_commanded_vec_env(env: VecEnv) -> bool:
-    """Whether the VecEnv's envs are ControllerCommandActions envs.
-
-    :param env: the VecEnv
-    """
-    return bool(env.has_attr("commands")) and not bool(env.has_attr("scales"))
-
-
-def read_command_env(env: VecEnv, joints: Sequence[str] | None = None) -> ScaledEnvSpec:
-    """The command set, the cycle and the teacher of the VecEnv's ControllerCommandActions.
-
-    :param env: the VecEnv
-    :param joints: the action entries the nets drive, by ``action_names`` (joint names, and in
-        ``control="pd"`` also ``<joint>_offset``); default the six sagittal hip, knee and ankle joints,
-        with their torque offsets when the env has them (the teacher's balance torques go through them)
-    """
-    if not env.get_attr("append_phase")[0]:
-        raise ValueError("env's ControllerCommandActions must have append_phase=True (the nets and Q-state read it)")
-    controller = env.get_attr("controller")[0]
-    teacher = controller.teacher if isinstance(controller, NetCommandController) else controller
-    action_names = tuple(env.get_attr("action_names")[0])
-    if joints is None:
-        offsets = tuple(f"{j}_offset" for j in SAGITTAL_LEG_JOINTS if f"{j}_offset" in action_names)
-        chosen = (*SAGITTAL_LEG_JOINTS, *offsets)
-    else:
-        chosen = tuple(joints)
-    unknown = [j for j in chosen if j not in action_names]
-    if unknown or len(chosen) == 0 or len(set(chosen)) != len(chosen):
-        bad = unknown or list(chosen)
-        raise ValueError(f"joints has unknown or repeated names {bad}; allowed: {list(action_names)}")
-    dt = float(env.get_attr("dt")[0])
-    return ScaledEnvSpec(
-        teacher=teacher,
-        scales=np.array([1.0]),
-        joint_names=chosen,
-        joint_index=np.array([action_names.index(j) for j in chosen], dtype=np.int64),
-        coordinated=True,
-        cycle_steps=int(getattr(teacher, "cycle_steps", None) or round(1.0 / dt)),
-        observation_names=tuple(env.get_attr("observation_names")[0]),
-        commands=tuple(dict(c) for c in env.get_attr("commands")[0]),
-        initial_command=int(env.get_attr("initial_command")[0]),
-        append_command=bool(env.get_attr("append_command")[0]),
-    )
-
-
-def is_scaled(env: gym.Env) -> bool:
-    """Whether a ScaledControllerActions or a ControllerCommandActions is somewhere in the wrapper stack.
+def _action_wrapper(env: gym.Env) -> ScaledControllerActions | ControllerCommandActions | None:
+    """The outermost ScaledControllerActions or ControllerCommandActions of ``env``'s stack, else None.
 
     :param env: the env to inspect
     """
     while isinstance(env, gym.Wrapper):
         if isinstance(env, (ScaledControllerActions, ControllerCommandActions)):
-            return True
+            return env
         env = env.env
-    return False
+    return None
 
 
-@dataclass(frozen=True)
-class ScaledEnvSpec:
-    """What NNDelayedQ reads from a VecEnv of ScaledControllerActions envs.
+def training_settings(wrapper: ScaledControllerActions | ControllerCommandActions) -> dict[str, Any]:
+    """The settings a wrapper built by ``wrap_for_nn_delayed_q`` or ``wrap_commands_for_nn_delayed_q`` describes,
+    as NNDelayedQ's arguments (read, never written: the agent builds its own training env from them).
 
-    :param teacher: the controller the nets imitate (the wrapper's, or the one behind its nets)
-    :param scales: the scales an action picks among
-    :param joint_names: the joints the nets drive
-    :param joint_index: their action indices
-    :param coordinated: one action over all joints' scales
-    :param cycle_steps: control steps per gait cycle
-    :param observation_names: the wrapped observation's names (the phase last)
-    :param commands: the command set of a ControllerCommandActions env, else None
-    :param initial_command: its command after a reset (the teacher's default: phase 1's action)
-    :param append_command: whether its observation holds the command's values
+    :param wrapper: the wrapper
     """
+    if isinstance(wrapper, ControllerCommandActions):
+        controller = wrapper.controller
+        return {
+            "teacher": controller.teacher if isinstance(controller, NetCommandController) else controller,
+            "commands": [dict(c) for c in wrapper.commands],
+            "initial_command": wrapper.initial_command,
+            "append_command": wrapper.append_command,
+            "decision_interval": wrapper.decision_interval,
+        }
+    controller = wrapper.controller
+    return {
+        "teacher": controller.teacher if isinstance(controller, NetController) else controller,
+        "joints": tuple(wrapper.controlled_joints),
+        "scales": tuple(float(s) for s in wrapper.scales),
+        "coordinated": wrapper.coordinated,
+        "decision_interval": wrapper.decision_interval,
+        "cycle_steps": wrapper.cycle_steps,
+    }
 
-    teacher: Any
-    scales: np.ndarray
-    joint_names: tuple[str, ...]
-    joint_index: np.ndarray
-    coordinated: bool
-    cycle_steps: int
-    observation_names: tuple[str, ...]
-    # A ControllerCommandActions env (the Q-learner picks the teacher's command, not joint scales):
-    commands: tuple[dict[str, float], ...] | None = None
-    initial_command: int = 0
-    append_command: bool = True
 
+def plain_env(env: Any) -> tuple[Any, dict[str, Any] | None]:
+    """The env NNDelayedQ acts on and its training settings: a plain env is itself (no settings); an env whose
+    outermost action wrapper is NNDelayedQ's old training wrapper (``wrap_for_nn_delayed_q``,
+    ``wrap_commands_for_nn_delayed_q``) gives the env beneath that wrapper and the wrapper's settings. A
+    DummyVecEnv of such envs gives a DummyVecEnv of the envs beneath.
 
-def read_scaled_env(
-    env: VecEnv,
-    joints: Sequence[str] | None = None,
-    scales: Sequence[float] | None = None,
-    coordinated: bool | None = None,
-) -> ScaledEnvSpec:
-    """The action set, the cycle and the teacher of the VecEnv's ScaledControllerActions.
-
-    :param env: the VecEnv
-    :param joints: if given, must equal the wrapper's
-    :param scales: if given, must equal the wrapper's
-    :param coordinated: if given, must equal the wrapper's
+    :param env: an env id, a gymnasium env or a VecEnv (or None)
     """
-    try:
-        controller = env.get_attr("controller")[0]
-        env_scales = np.asarray(env.get_attr("scales")[0], dtype=np.float64)
-        env_joints = tuple(env.get_attr("controlled_joints")[0])
-    except AttributeError as error:
-        raise ValueError(f"env must be wrapped in ScaledControllerActions ({error})") from None
-    if not env.get_attr("append_phase")[0]:
-        raise ValueError("env's ScaledControllerActions must have append_phase=True (the Q-state bins it)")
-    if joints is not None and tuple(joints) != env_joints:
-        raise ValueError(f"joints {list(joints)} differ from the env's wrapper's {list(env_joints)}")
-    if scales is not None and not np.allclose(np.asarray(scales, dtype=np.float64), env_scales):
-        raise ValueError(f"scales {list(scales)} differ from the env's wrapper's {list(env_scales)}")
-    env_coordinated = bool(env.get_attr("coordinated")[0])
-    if coordinated is not None and bool(coordinated) != env_coordinated:
-        raise ValueError(f"coordinated={coordinated} differs from the env's wrapper's {env_coordinated}")
-    if not np.any(np.isclose(env_scales, 1.0)):
-        raise ValueError(f"scales must contain 1.0 (phase 1 follows the teacher unscaled), got {list(env_scales)}")
-    return ScaledEnvSpec(
-        teacher=controller.teacher if isinstance(controller, NetController) else controller,
-        scales=env_scales,
-        joint_names=env_joints,
-        joint_index=np.asarray(env.get_attr("joint_index")[0], dtype=np.int64),
-        coordinated=env_coordinated,
-        cycle_steps=int(env.get_attr("cycle_steps")[0]),
-        observation_names=tuple(env.get_attr("observation_names")[0]),
-    )
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    if env is None or isinstance(env, str):
+        return env, None
+    if isinstance(env, gym.Env):
+        wrapper = _action_wrapper(env)
+        if wrapper is None:
+            return env, None
+        if wrapper is not env:
+            raise ValueError(
+                f"env has wrappers above its {type(wrapper).__name__}: pass the plain env and the wrapper's "
+                "settings as NNDelayedQ's arguments"
+            )
+        return wrapper.env, training_settings(wrapper)
+    if isinstance(env, DummyVecEnv):
+        wrappers = [_action_wrapper(e) for e in env.envs]
+        if all(w is None for w in wrappers):
+            return env, None
+        if any(w is None or w is not e for w, e in zip(wrappers, env.envs)):
+            raise ValueError("env's envs must all be plain, or all NNDelayedQ training wrappers at the top")
+        inner = [w.env for w in wrappers if w is not None]
+        return DummyVecEnv([lambda e=e: e for e in inner]), training_settings(wrappers[0])  # type: ignore[misc]
+    if isinstance(env, VecEnv) and (env.has_attr("scales") or env.has_attr("commands")):
+        raise ValueError(
+            "env: NNDelayedQ takes the plain envs (a VecEnv of its old training wrappers only as a DummyVecEnv)"
+        )
+    return env, None

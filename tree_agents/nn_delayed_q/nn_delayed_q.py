@@ -1,17 +1,20 @@
 """NNDelayedQ: the paper's second approach (section 4), per-joint neural nets that imitate a hand-coded
 gait, whose commands a delayed tabular Q-learner then scales up or down.
 
-Phase 1 (imitation): the teacher drives the env through ``ScaledControllerActions`` at scale 1.0
-(respawning after falls through the VecEnv's auto-reset); one net per controlled joint learns the
-teacher's step for the joint from (cycle phase, foot contacts, joint angles), chunk by chunk, until
-every joint's held-out error is below a threshold or the phase's budget is spent.
+The agent acts on the plain env with its own joint action (``acting.py``: the nets, the teacher's part, the clock
+and the held decision in ``predict``'s recurrent state); it writes nothing into any env, and trains in a
+decision env of its own over the plain envs (``training_env.DecisionVecEnv``).
 
-Phase 2 (delayed Q-learning): the nets become the wrapper's controller and a Q-learner picks each
+Phase 1 (imitation): the teacher drives at scale 1.0 (respawning after falls through the VecEnv's auto-reset);
+one net per controlled joint learns the teacher's step for the joint from (cycle phase, foot contacts, joint
+angles), chunk by chunk, until every joint's held-out error is below a threshold or the phase's budget is spent.
+
+Phase 2 (delayed Q-learning): the nets drive and a Q-learner picks each
 joint's scale from the paper's discrete state, updated with the reward ``delay`` steps later:
 Q(s_t, a_t) += alpha * (r_{t+delay} + gamma * max_a Q(s_{t+delay}, a) - Q(s_t, a_t)).
 
 This module holds the algorithm's set-up, acting and saving; each phase's loop is in its own
-module (``imitation_loop``, ``delayed_q_loop``), the env's wrapping and reading in ``make_env``.
+module (``imitation_loop``, ``delayed_q_loop``), the action set's settings in ``settings``.
 """
 
 from __future__ import annotations
@@ -27,7 +30,6 @@ from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback, ConvertCallback
 from stable_baselines3.common.policies import BasePolicy
 from stable_baselines3.common.type_aliases import GymEnv, MaybeCallback, Schedule
-from stable_baselines3.common.vec_env import VecEnv
 
 from humanoid_walk_sb3 import WalkingMetricsCallback
 from tree_agents.common import (
@@ -41,6 +43,7 @@ from tree_agents.common import (
     exploration_schedule,
     record_rollout_logs,
 )
+from tree_agents.nn_delayed_q.acting import CommandActing, NetsActor, NetsAlone, ScaledActing
 from tree_agents.nn_delayed_q.arguments import (
     check_hidden_sizes,
     check_net_inputs,
@@ -55,16 +58,12 @@ from tree_agents.nn_delayed_q.delayed_q_loop import run_delayed_q_learning
 from tree_agents.nn_delayed_q.imitation import ImitationPhase
 from tree_agents.nn_delayed_q.imitation_loop import run_imitation
 from tree_agents.nn_delayed_q.imitation_trainer import ImitationTrainer
-from tree_agents.nn_delayed_q.make_env import (
-    is_commanded_vec_env,
-    is_scaled,
-    read_command_env,
-    read_scaled_env,
-    wrap_for_nn_delayed_q,
-)
+from tree_agents.nn_delayed_q.make_env import plain_env
 from tree_agents.nn_delayed_q.phase_context import PhaseContext
 from tree_agents.nn_delayed_q.policies import NNDelayedQPolicy
 from tree_agents.nn_delayed_q.q_state import QStateEncoder, resolve_state_bins
+from tree_agents.nn_delayed_q.settings import build_teacher, merge_settings, read_layout
+from tree_agents.nn_delayed_q.training_env import DecisionVecEnv
 
 SelfNNDelayedQ = TypeVar("SelfNNDelayedQ", bound="NNDelayedQ")
 
@@ -74,17 +73,15 @@ class NNDelayedQ(BaseAlgorithm):
     Per-joint imitation nets with a delayed Q-learner over their scales (Hulsizer, Houck and Reid,
     *Two Approaches for Learning Humanoid Walking*, section 4).
 
-    The env must be (or is wrapped here into) ``ScaledControllerActions`` with ``append_phase=True``:
-    a HumanoidWalk env id, a ``gymnasium.Env`` or a VecEnv of such wrapped envs. A raw env or id is
-    wrapped with the hand-coded gait (``baselines.HandCodedGait``) as teacher and the arguments
-    ``joints``, ``scales``, ``coordinated`` and ``decision_interval``; a wrapped env brings its own
-    (then those arguments must be None or agree with it).
-
-    A ``ControllerCommandActions`` env (``make_env.wrap_commands_for_nn_delayed_q``: a feedback teacher
-    such as ``baselines.BalancedGait``, its command and cycle phase in the observation) is the other
-    action set: the nets learn the teacher's *actions* for ``joints`` (from the paper's or the balance
-    inputs and the command), and phase 2's Q-learner picks the teacher's command per decision, one
-    ``Discrete`` head, credited ``delay`` decisions later.
+    The env is a plain HumanoidWalk env (an id, a ``gymnasium.Env`` or a VecEnv): the model's spaces are its
+    observation and joint action. The paper's action set (the default): the hand-coded gait
+    (``baselines.HandCodedGait``) is the teacher, a decision scales the nets' steps of ``joints`` by one of
+    ``scales``. The other action set (``teacher="balanced"`` or ``"hand-coded"``, or ``commands`` given): a
+    feedback teacher such as ``baselines.BalancedGait`` runs inside the agent, the nets learn its *actions* for
+    ``joints`` (from the paper's or the balance inputs, the command and its phase), and phase 2's Q-learner picks
+    its command per decision, one ``Discrete`` head, credited ``delay`` decisions later. An env in the old
+    training wrappers (``wrap_for_nn_delayed_q``, ``wrap_commands_for_nn_delayed_q``) gives its settings (the
+    arguments must then be None or agree) and the env beneath it.
 
     :param policy: ``"NNDelayedQPolicy"`` (alias ``"MlpPolicy"``) or the class
     :param env: the environment, see above
@@ -121,12 +118,17 @@ class NNDelayedQ(BaseAlgorithm):
     :param net_inputs: the nets' inputs, ``"paper"`` (phase, contacts, joint angles: the paper's 9
         inputs with ``phase_encoding="linear"``) or ``"balance"`` (also the torso's tilt, tilt rate and
         velocity and the head over the feet: what a teacher that balances acts on)
-    :param teacher: the controller to imitate when wrapping a raw env (default: the hand-coded gait)
+    :param teacher: the controller to imitate: None (the hand-coded gait; with ``commands``: BalancedGait),
+        ``"balanced"`` or ``"hand-coded"`` (a commanded teacher), or a controller object (not saved)
     :param joints: the joints the nets drive (default: the six sagittal hip, knee and ankle joints)
     :param scales: the scales a Q action picks among (default: the paper's (0.8, 1.0, 1.2)); must
         contain 1.0, the teacher's own speed in phase 1
     :param coordinated: one Q action over all joints' scales (3 ** 6 actions) instead of one per joint
-    :param decision_interval: control steps per agent step when wrapping a raw env
+    :param decision_interval: control steps a decision is held (default 1; 10 with commands)
+    :param commands: the commanded teacher's command set (mappings name -> value, or ``"sustainable"``); None:
+        the paper's action set, unless ``teacher`` names a commanded teacher (then its default set)
+    :param initial_command: the command after a reset (the teacher's own, phase 1's)
+    :param controller_kwargs: the teacher's constructor arguments (saved, used again on load)
     :param walking_metrics: add ``humanoid_walk_env.metrics.WalkingMetricsCallback`` to ``learn``
     :param stats_window_size: episodes averaged in the rollout logs
     :param tensorboard_log: tensorboard directory, or None
@@ -173,7 +175,10 @@ class NNDelayedQ(BaseAlgorithm):
         joints: Sequence[str] | None = None,
         scales: Sequence[float] | None = None,
         coordinated: bool | None = None,
-        decision_interval: int = 1,
+        decision_interval: int | None = None,
+        commands: Sequence[Mapping[str, float]] | str | None = None,
+        initial_command: int = 0,
+        controller_kwargs: Mapping[str, Any] | None = None,
         walking_metrics: bool = True,
         stats_window_size: int = 100,
         tensorboard_log: str | None = None,
@@ -215,15 +220,16 @@ class NNDelayedQ(BaseAlgorithm):
         check_scales(scales)
         self.walking_metrics = bool(walking_metrics)
 
-        if isinstance(env, str) or (isinstance(env, gym.Env) and not is_scaled(env)):
-            env = wrap_for_nn_delayed_q(
-                env,
-                teacher=teacher,
-                joints=joints,
-                scales=scales,
-                coordinated=bool(coordinated),
-                decision_interval=decision_interval,
-            )
+        # An env in NNDelayedQ's old training wrapper: its settings, and the env beneath it to act on.
+        env, wrapped = plain_env(env)
+        settings = merge_settings(
+            wrapped, teacher=teacher, joints=joints, scales=scales, coordinated=coordinated,
+            decision_interval=decision_interval, commands=commands, initial_command=initial_command,
+        )  # fmt: skip
+        if isinstance(env, str):
+            import humanoid_walk_env  # noqa: F401  (registers the ids)
+
+            env = gym.make(env)
         super().__init__(
             policy,
             env,
@@ -235,57 +241,64 @@ class NNDelayedQ(BaseAlgorithm):
             device=device,
             support_multi_env=True,
             seed=seed,
-            supported_action_spaces=(spaces.MultiDiscrete, spaces.Discrete),
+            supported_action_spaces=(spaces.Box,),
         )
-        self.teacher: Any = None
+        # The teacher object is the agent's own (rebuilt from ``teacher_name`` on load); never an env's.
+        self.teacher: Any = settings.teacher
+        self.teacher_name = settings.teacher_name
+        self.controller_kwargs = None if controller_kwargs is None else dict(controller_kwargs)
+        self.action_set = settings.action_set
+        self.commands: Any = settings.commands
+        self.initial_command = settings.initial_command
+        self.append_command = settings.append_command
+        self.decision_interval = settings.decision_interval
+        self._joints, self._scales, self._coordinated = settings.joints, settings.scales, settings.coordinated
+        self._cycle_steps = settings.cycle_steps
         self.q_table: np.ndarray | None = None
         self.imitation_done = False  # phase 1 is over (converged or out of budget)
         self.imitation_converged = False  # phase 1 met its threshold
         # (timesteps, per-joint held-out MSE, the same relative to the mean) after every chunk
         self.imitation_history: list[tuple[int, np.ndarray, np.ndarray]] = []
         self.exploration_rate = self.exploration_initial_eps
-        self.commands: tuple[dict[str, float], ...] | None = None  # a ControllerCommandActions env's command set
-        self.initial_command = 0
-        self.append_command = True
-        if self.env is not None:
-            self._read_env(self.env, joints, scales, coordinated)
+        self._training_env: DecisionVecEnv | None = None
         if _init_setup_model:
             self._setup_model()
 
     # --- set-up ---------------------------------------------------------------------------------
 
-    def _read_env(
-        self,
-        env: VecEnv,
-        joints: Sequence[str] | None = None,
-        scales: Sequence[float] | None = None,
-        coordinated: bool | None = None,
-    ) -> None:
-        """Take the action set, the cycle and the teacher from the VecEnv's ScaledControllerActions."""
-        if is_commanded_vec_env(env):
-            if scales is not None or coordinated is not None:
-                raise ValueError("scales and coordinated do not apply to a command env (leave them None)")
-            # set_env passes no joints: keep the ones the nets were built for.
-            spec = read_command_env(env, joints if joints is not None else getattr(self, "joint_names", None))
-        else:
-            spec = read_scaled_env(env, joints, scales, coordinated)
-        self.commands = spec.commands
-        self.initial_command = spec.initial_command
-        self.append_command = spec.append_command
-        self.teacher = spec.teacher
-        self.scales = spec.scales
-        self.joint_names = spec.joint_names
-        self.joint_index = spec.joint_index
-        self.coordinated = spec.coordinated
-        self.cycle_steps = spec.cycle_steps
-        self.observation_names = spec.observation_names
+    def _resolve(self) -> None:
+        """The teacher, the action set and the nets' view, from the settings and the env (read only)."""
+        loaded = getattr(self, "observation_names", None) is not None
+        if self.teacher is None and not (loaded and self.env is None):  # loaded bare: the teacher comes with set_env
+            if self.env is None:
+                raise ValueError("NNDelayedQ needs an env to build its teacher: pass env= (or load(..., env=))")
+            self.teacher = build_teacher(self.action_set, self.teacher_name, self.env, self.controller_kwargs)
+        if getattr(self, "observation_names", None) is not None:
+            return  # loaded: the saved layout stands
+        assert self.env is not None
+        layout = read_layout(
+            self.env, self.action_set, self.teacher, joints=self._joints, scales=self._scales,
+            coordinated=self._coordinated, commands=self.commands, cycle_steps=self._cycle_steps,
+            append_command=self.append_command,
+        )  # fmt: skip
+        self.commands = layout.commands
+        self.scales = layout.scales
+        self.joint_names = layout.joint_names
+        self.joint_index = layout.joint_index
+        self.coordinated = layout.coordinated
+        self.cycle_steps = layout.cycle_steps
+        self.observation_names = layout.observation_names
+        self.joint_lower, self.joint_upper = layout.joint_lower, layout.joint_upper
+        self.view_space = layout.view_space
+        self.decision_space = layout.decision_space
 
     def _setup_model(self) -> None:
         self._setup_lr_schedule()
         self.set_random_seed(self.seed)
         self._rng = np.random.default_rng(self.seed)
+        self._resolve()
         net_inputs = getattr(self, "net_inputs", "paper")  # models saved before the option: the paper's
-        if getattr(self, "commands", None) is not None:
+        if self.action_set == "commands":
             # A feedback teacher's action depends on the state it acts on: the joint angles are inputs.
             self.reader: FeatureReader | CommandFeatures = CommandFeatures(
                 self.observation_names, self.joint_names, self.phase_encoding, joint_angles=True, net_inputs=net_inputs
@@ -299,8 +312,8 @@ class NNDelayedQ(BaseAlgorithm):
                 net_inputs=net_inputs,
             )
         self.policy = self.policy_class(  # type: ignore[assignment]
-            self.observation_space,
-            self.action_space,
+            self.view_space,
+            self.decision_space,
             self.lr_schedule,
             joint_names=self.joint_names,
             n_inputs=self.reader.n_inputs,
@@ -315,7 +328,7 @@ class NNDelayedQ(BaseAlgorithm):
             getattr(self, "state_bins", None),
         )
         n_scales, n_joints = len(self.scales), len(self.joint_names)
-        if getattr(self, "commands", None) is not None:
+        if self.action_set == "commands":
             # One head over the teacher's commands; "unchanged" is the teacher's own default command.
             n_heads, n_actions = 1, len(self.commands)
             self.unit_action = int(self.initial_command)
@@ -338,33 +351,33 @@ class NNDelayedQ(BaseAlgorithm):
         self.exploration_schedule = exploration_schedule(
             self.exploration_initial_eps, self.exploration_final_eps, self.exploration_fraction
         )
-        if self.env is not None:
-            self._install_controllers()
+        self.actor: NetsActor | None = None if self.teacher is None else self._make_actor()
+        self._training_env = None
 
-    def _install_controllers(self) -> None:
-        """Give every env the controller of the current phase: the teacher, then the nets."""
-        assert self.env is not None
-        if self.imitation_done:
-            if self.teacher is None:
-                raise ValueError("env's controller has no teacher to propose the joints the nets do not drive")
-            controller = self.make_controller()
+    def _make_actor(self) -> NetsActor:
+        """The agent's own acting: teacher, nets and held decision, over the env's joint action."""
+        if self.action_set == "commands":
+            acting: ScaledActing | CommandActing = CommandActing(
+                self.teacher, self.policy.nets, self.reader, self.joint_index,  # type: ignore[arg-type]
+                self.commands, self.append_command, self.decision_interval,
+            )  # fmt: skip
         else:
-            controller = self.teacher
-        # Not VecEnv.set_attr: SB3's sets the attribute on the outermost wrapper (the Monitor), where
-        # ScaledControllerActions never reads it. Gymnasium's set_wrapper_attr finds the wrapper that
-        # owns it, also inside subprocess workers.
-        self.env.env_method("set_wrapper_attr", "controller", controller)
+            acting = ScaledActing(
+                self.teacher, self.policy.nets, self.reader, self.joint_index, self.net_output,  # type: ignore[arg-type]
+                self.cycle_steps, self.scales, self.coordinated, self.joint_lower, self.joint_upper,
+                self.decision_interval,
+            )  # fmt: skip
+        return NetsActor(acting, self.unit_action)
 
     def make_controller(self, teacher: Any = None) -> NetController | NetCommandController:
         """
-        The nets as a ``ScaledControllerActions`` controller, e.g. to build an evaluation env:
-        ``ScaledControllerActions(env, model.make_controller(), ...)`` (in a command env: a
-        ``ControllerCommandActions`` controller).
+        The nets as a ``ScaledControllerActions`` controller (in a command env: a ``ControllerCommandActions``
+        controller), for code that builds such a wrapper itself; the agent never installs it anywhere.
 
         :param teacher: proposes the joints the nets do not drive; default: the model's teacher
         """
         teacher = self.teacher if teacher is None else teacher
-        if self.commands is not None:
+        if self.action_set == "commands":
             return NetCommandController(
                 teacher,
                 self.policy.nets,
@@ -378,27 +391,34 @@ class NNDelayedQ(BaseAlgorithm):
         )
 
     def set_env(self, env: GymEnv, force_reset: bool = True) -> None:
-        super().set_env(env, force_reset)
-        assert self.env is not None
-        teacher = self.teacher
-        self._read_env(self.env)
-        self.teacher = self.teacher if self.teacher is not None else teacher
-        self._install_controllers()
+        """Act (and train) on ``env`` from now on: the agent reads it, writes nothing into it.
 
-    def set_parameters(self, load_path_or_dict: Any, exact_match: bool = True, device: Any = "auto") -> None:
-        super().set_parameters(load_path_or_dict, exact_match=exact_match, device=device)
-        # Envs in subprocesses hold a copy of the nets: send them the loaded weights.
-        if self.env is not None:
-            self._install_controllers()
+        :param env: a plain env of the same spaces (an env in NNDelayedQ's old training wrapper: the env beneath)
+        :param force_reset: reset it before the next ``learn``
+        """
+        env, _ = plain_env(env)
+        super().set_env(env, force_reset)  # the training env is rebuilt over it at the next learn, if it is new
+        if self.actor is None:  # loaded without an env: the teacher reads its body from this one
+            assert self.env is not None
+            self.teacher = build_teacher(self.action_set, self.teacher_name, self.env, self.controller_kwargs)
+            self.actor = self._make_actor()
+
+    @classmethod
+    def load(cls, path: Any, env: GymEnv | None = None, *args: Any, **kwargs: Any) -> NNDelayedQ:  # type: ignore[override]
+        """SB3's ``load``; an env in NNDelayedQ's old training wrapper is taken as the env beneath it."""
+        env, _ = plain_env(env)
+        return super().load(path, env, *args, **kwargs)  # type: ignore[return-value]
 
     def _excluded_save_params(self) -> list[str]:
-        # The teacher lives in the env; the rest is rebuilt by _setup_model or by learn.
+        # The teacher is rebuilt from teacher_name; the rest is rebuilt by _setup_model or by learn.
         return [
             *super()._excluded_save_params(),
             "teacher",
             "reader",
             "encoder",
             "exploration_schedule",
+            "actor",
+            "_training_env",
             "_imitation",
             "_rng",
         ]
@@ -413,23 +433,42 @@ class NNDelayedQ(BaseAlgorithm):
         deterministic: bool = False,
     ) -> tuple[np.ndarray, tuple[np.ndarray, ...] | None]:
         """
-        The scales to take: greedy (ties go to scale 1.0, i.e. the nets unchanged) when
+        The env's joint action for this control step: the nets' (the teacher's for the joints they do not
+        drive), scaled by the decision or under the command the Q-learner holds. A decision is taken every
+        ``decision_interval`` control steps: greedy (ties go to the unit action, i.e. the nets unchanged) when
         ``deterministic``, else epsilon-greedy with the current exploration rate and random ties.
-        The cycle phase is part of the observation, so no recurrent state is needed.
 
-        :param observation: one wrapped observation or a batch
-        :param state: unused
-        :param episode_start: unused
-        :param deterministic: greedy actions
-        :return: (actions, None)
+        The recurrent ``state`` carries what the observation does not hold: the cycle clock (control steps
+        since the reset; with a feedback teacher, its state machine), the held decision, the joint targets;
+        pass back what the last call returned, and ``episode_start`` True where an episode begins.
+
+        :param observation: the env's observation, one or a batch
+        :param state: the state the last call returned; None: every env starts an episode
+        :param episode_start: per env, True where an episode begins
+        :param deterministic: greedy decisions
+        :return: (joint actions, the next state)
         """
-        if deterministic:
-            return self.policy.predict(observation, state, episode_start, deterministic)
-        obs = np.asarray(observation)
+        if self.actor is None:
+            raise ValueError("NNDelayedQ was loaded without an env: call set_env(env) (its teacher reads the body)")
+        obs = np.asarray(observation, dtype=np.float32)
         single = obs.ndim == 1
-        head_actions = self._explore(np.atleast_2d(obs), self.exploration_rate)
-        actions = head_actions[:, 0] if self.coordinated else head_actions
-        return (actions[0] if single else actions), None
+        batch = obs[None] if single else obs
+        state = self.actor.restart(state, len(batch), episode_start)
+        view = self.actor.observation(batch, state)
+        if deterministic:
+            decisions = self.policy.greedy_action(view)
+        else:
+            head_actions = self._explore(view, self.exploration_rate)
+            decisions = head_actions[:, 0] if self.coordinated else head_actions
+        step = self.actor.step(batch, state, decisions, np.ones(len(batch), dtype=bool))
+        return (step.actions[0] if single else step.actions), step.state
+
+    def nets_alone(self) -> NetsAlone:
+        """The nets with no Q-learner (every decision the unit one: scale 1.0, or the teacher's default command),
+        an SB3-style policy over the env's joint action: what phase 1 learned, without phase 2."""
+        if self.actor is None:
+            raise ValueError("NNDelayedQ was loaded without an env: call set_env(env) (its teacher reads the body)")
+        return NetsAlone(self.actor)
 
     def _explore(self, observations: np.ndarray, epsilon: float) -> np.ndarray:
         assert self.q_table is not None
@@ -473,22 +512,27 @@ class NNDelayedQ(BaseAlgorithm):
         if self.walking_metrics:
             callbacks.append(WalkingMetricsCallback())
         start_steps = 0 if reset_num_timesteps else self.num_timesteps
+        resetting = reset_num_timesteps or self._last_obs is None
         total_timesteps, callback = self._setup_learn(
             total_timesteps, callbacks, reset_num_timesteps, tb_log_name, progress_bar
         )
         callback.on_training_start(locals(), globals())
         assert self.env is not None
+        train_env = self._train_env()
+        if resetting or train_env.state is None:
+            # SB3 reset the plain envs (seeded): start the agent's own clock and decisions on them.
+            self._last_obs = train_env.start(self._last_obs if resetting else train_env.venv.reset())
 
         ctx = self._phase_context(callback, total_timesteps)
         if not self.imitation_done:
-            self._install_controllers()
+            train_env.nets_share = 0.0  # phase 1: the teacher drives
             budget_end = start_steps + round(fraction * (total_timesteps - start_steps))
             completed = self._imitate(ctx, budget_end)
             if not completed:
                 callback.on_training_end()
                 return self
             self.imitation_done = True
-            self._install_controllers()
+        train_env.nets_share = 1.0  # phase 2: the nets drive, the Q-learner picks their scales or commands
         assert self.q_table is not None
         run_delayed_q_learning(
             ctx, self.q_table, self.encoder, delay=self.delay, gamma=self.gamma,
@@ -508,7 +552,7 @@ class NNDelayedQ(BaseAlgorithm):
             max_examples=self.imitation_max_examples,
             seed=self.seed,
         )
-        commanded = self.commands is not None
+        commanded = self.action_set == "commands"
         self._imitation = ImitationPhase(
             trainer,
             self.teacher,
@@ -522,7 +566,7 @@ class NNDelayedQ(BaseAlgorithm):
         )
         completed, converged = run_imitation(
             ctx, self._imitation, trainer, self.imitation_history, reader=self.reader,
-            joint_index=self.joint_index, joint_names=self.joint_names, action_space=self.action_space,
+            joint_index=self.joint_index, joint_names=self.joint_names, action_space=self.decision_space,
             unit_action=self.unit_action, coordinated=self.coordinated, commanded=commanded,
             command_eps=self.imitation_command_eps, budget_end=budget_end,
         )  # fmt: skip
@@ -530,9 +574,16 @@ class NNDelayedQ(BaseAlgorithm):
             self.imitation_converged = converged
         return completed
 
+    def _train_env(self) -> DecisionVecEnv:
+        """The agent's own training env over its plain envs (built once per env)."""
+        assert self.env is not None and self.actor is not None
+        if self._training_env is None or self._training_env.venv is not self.env:
+            self._training_env = DecisionVecEnv(self.env, self.actor, self.view_space, self.decision_space, self._rng)
+        return self._training_env
+
     def _phase_context(self, callback: BaseCallback, total_timesteps: int) -> PhaseContext:
         """What the phases' loops may use and change of this algorithm (the one place they reach it)."""
-        assert self.env is not None
+        train_env = self._train_env()
 
         def step(actions: np.ndarray) -> tuple:
             new_obs, rewards, dones, infos, keep_going = self._step_env(actions, callback, {})
@@ -551,7 +602,7 @@ class NNDelayedQ(BaseAlgorithm):
             self.exploration_rate = epsilon
 
         return PhaseContext(
-            env=self.env,
+            env=train_env,
             rng=self._rng,
             logger=self.logger,
             step=step,
@@ -566,8 +617,7 @@ class NNDelayedQ(BaseAlgorithm):
         )
 
     def _step_env(self, actions: np.ndarray, callback: BaseCallback, local_vars: dict[str, Any]) -> tuple:
-        assert self.env is not None
-        new_obs, rewards, dones, infos = self.env.step(actions)
+        new_obs, rewards, dones, infos = self._train_env().step(actions)
         self.num_timesteps += self.env.num_envs
         self._update_info_buffer(infos, dones)
         local_vars.update(new_obs=new_obs, rewards=rewards, dones=dones, infos=infos, actions=actions)

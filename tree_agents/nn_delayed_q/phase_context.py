@@ -13,7 +13,6 @@ from typing import Any
 
 import numpy as np
 from stable_baselines3.common.logger import Logger
-from stable_baselines3.common.vec_env import VecEnv
 
 #: What ``PhaseContext.step`` returns: new observations, rewards, dones, infos, and False once a callback
 #: asked to stop.
@@ -24,7 +23,7 @@ StepResult = tuple[np.ndarray, np.ndarray, np.ndarray, list[dict[str, Any]], boo
 class PhaseContext:
     """The envs, the random generator, the logger, and the calls that change the algorithm's state.
 
-    :param env: the (vectorised) envs
+    :param env: the agent's own training env (``training_env.DecisionVecEnv``) over the plain envs
     :param rng: the algorithm's random generator (exploration, command choices)
     :param logger: SB3's logger of the run
     :param step: step every env with the actions: counts the steps, runs the callbacks, keeps the new
@@ -39,7 +38,7 @@ class PhaseContext:
     :param dump_logs: record fps, time and steps, then write everything recorded
     """
 
-    env: VecEnv
+    env: Any  # the agent's own DecisionVecEnv
     rng: np.random.Generator
     logger: Logger
     step: Callable[[np.ndarray], StepResult]

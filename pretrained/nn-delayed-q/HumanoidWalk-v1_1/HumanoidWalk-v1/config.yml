@@ -3,13 +3,12 @@ env_id: HumanoidWalk-v1
 policy: NNDelayedQPolicy
 n_timesteps: 3000.0
 env_wrapper:
-- tree_agents.nn_delayed_q.make_env.wrap_commands_for_nn_delayed_q:
-    controller: balanced
-    commands: sustainable
-    decision_interval: 10
-    reward:
-      target_speed: 1.5
-      fall_penalty: 100.0
+- humanoid_walk_env.wrappers.WalkingReward:
+    target_speed: 1.5
+    fall_penalty: 100.0
+teacher: balanced
+commands: sustainable
+decision_interval: 10
 env_kwargs:
   balance_assist: false
   control: pd
