@@ -68,3 +68,27 @@ def check_scales(scales: Sequence[float] | None) -> None:
         raise ValueError(f"scales must all be > 0, got {list(scales)}")
     if not np.any(np.isclose(scales_array, 1.0)):
         raise ValueError(f"scales must contain 1.0 (phase 1 follows the teacher unscaled), got {list(scales)}")
+
+
+IMITATIONS = ("plain", "dagger")
+
+
+def check_imitation(imitation: str, dagger_rounds: int, beta_decay: float) -> tuple[str, int, float]:
+    """Phase 1's kind and DAgger's settings.
+
+    :param imitation: ``"plain"`` (the paper's: the teacher drives, the nets learn its every step) or
+        ``"dagger"`` (round i: the nets drive each control step with probability 1 - beta_decay ** i)
+    :param dagger_rounds: DAgger's rounds, an integer >= 1
+    :param beta_decay: DAgger's decay of the teacher's share per round, in [0, 1)
+    """
+    if imitation not in IMITATIONS:
+        raise ValueError(f"imitation must be one of {IMITATIONS}, got {imitation!r}")
+    if isinstance(dagger_rounds, bool) or not isinstance(dagger_rounds, (int, np.integer)) or dagger_rounds < 1:
+        raise ValueError(f"dagger_rounds must be an integer >= 1, got {dagger_rounds!r}")
+    if (
+        isinstance(beta_decay, bool)
+        or not isinstance(beta_decay, (int, float, np.integer, np.floating))
+        or not 0.0 <= float(beta_decay) < 1.0
+    ):
+        raise ValueError(f"beta_decay must be a number in [0, 1), got {beta_decay!r}")
+    return imitation, int(dagger_rounds), float(beta_decay)

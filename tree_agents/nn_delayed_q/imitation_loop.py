@@ -8,6 +8,7 @@ envs, feeds it, and logs each chunk's held-out error under ``imitation/``.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -33,8 +34,9 @@ def run_imitation(
     commanded: bool,
     command_eps: float,
     budget_end: int,
+    dagger: DaggerRounds | None = None,
 ) -> tuple[bool, bool | None]:
-    """Phase 1 until converged or ``budget_end`` steps.
+    """Phase 1 until converged or ``budget_end`` steps (with ``dagger``: every round, converged or not).
 
     :param ctx: the envs, the random generator, the logger and the algorithm's counters
     :param phase: the chunks' bookkeeping (``ImitationPhase``)
@@ -49,6 +51,8 @@ def run_imitation(
     :param commanded: the teacher is a feedback controller steered by commands (labels come from ``info``)
     :param command_eps: with ``commanded``, the share of decisions that take another command
     :param budget_end: the step count at which phase 1 stops, converged or not
+    :param dagger: DAgger's rounds (the nets' share of the driving per round, a refit at each round's end);
+        None: the paper's imitation (the teacher drives throughout)
     :return: (False if a callback stopped training; whether the nets met the threshold, None if no chunk was
         judged since the last one: the verdict stands as it was)
     """
@@ -58,10 +62,22 @@ def run_imitation(
         unit = unit.reshape(n_envs)
     valid = np.ones(n_envs, dtype=bool)
     if commanded:
-        # The wrapper reports the teacher's every control step (observation, action) in info.
+        # The training env reports the teacher's every control step (what the nets saw, its action) in info.
         ctx.env.record = True
+    start = ctx.num_timesteps()
+    round_index = -1
     try:
         while ctx.num_timesteps() < budget_end:
+            if dagger is not None:
+                now = dagger.round_at(ctx.num_timesteps() - start, budget_end - start)
+                if now != round_index:
+                    if round_index >= 0 and phase.n_pending > 0:
+                        _finish_chunk(ctx, phase, trainer, history, joint_names)  # refit on the aggregate
+                    dagger.end_round(ctx.env)
+                    round_index = now
+                    # Round i: the nets drive each control step with probability 1 - beta_decay ** i.
+                    ctx.env.nets_share = dagger.nets_share(round_index)
+                    ctx.logger.record("imitation/nets_share", ctx.env.nets_share)
             if commanded:
                 # Some decisions take another command, so that the nets see how the command moves the teacher.
                 actions = unit.copy()
@@ -80,17 +96,55 @@ def run_imitation(
                 return False, None
             if chunk_full:
                 _finish_chunk(ctx, phase, trainer, history, joint_names)
-                if phase.converged:
+                if phase.converged and dagger is None:
                     return True, True
     finally:
         if commanded:
             ctx.env.record = False
+        if dagger is not None:
+            dagger.end_round(ctx.env)
+            ctx.env.nets_share = 0.0
     # The budget ran out mid-chunk: train on what is left rather than waste it (with a budget
     # below one chunk this is the only training, and it sets the nets' output range).
     if phase.n_pending > 0:
         _finish_chunk(ctx, phase, trainer, history, joint_names)
         return True, phase.converged
     return True, None
+
+
+class DaggerRounds:
+    """DAgger over phase 1's budget: ``rounds`` equal rounds; in round i the nets drive each control step with
+    probability 1 - beta_decay ** i (round 0: the teacher alone, the paper's data), the teacher labels every
+    state either way, the examples aggregate, and the nets are refit at each round's end (and after each chunk).
+
+    :param rounds: the number of rounds
+    :param beta_decay: the teacher's share decays as beta_decay ** i
+    """
+
+    def __init__(self, rounds: int, beta_decay: float) -> None:
+        self.rounds = int(rounds)
+        self.beta_decay = float(beta_decay)
+        #: per finished round: (planned nets share, the share of control steps the nets really drove)
+        self.shares: list[tuple[float, float]] = []
+        self._counted = (0, 0)
+        self._planned: float | None = None
+
+    def round_at(self, steps: int, budget: int) -> int:
+        """The round of the ``steps``-th step of a ``budget``-step phase."""
+        return min(self.rounds - 1, steps * self.rounds // max(budget, 1))
+
+    def nets_share(self, round_index: int) -> float:
+        """1 - beta_decay ** round_index."""
+        self._planned = 1.0 - self.beta_decay**round_index
+        return self._planned
+
+    def end_round(self, env: Any) -> None:
+        """Record the round just ended (the training env counts who drove)."""
+        counted = (env.nets_steps, env.control_steps)
+        if self._planned is not None and counted[1] > self._counted[1]:
+            share = (counted[0] - self._counted[0]) / (counted[1] - self._counted[1])
+            self.shares.append((self._planned, share))
+        self._counted, self._planned = counted, None
 
 
 def _finish_chunk(

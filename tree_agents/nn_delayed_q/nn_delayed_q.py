@@ -46,6 +46,7 @@ from tree_agents.common import (
 from tree_agents.nn_delayed_q.acting import CommandActing, NetsActor, NetsAlone, ScaledActing
 from tree_agents.nn_delayed_q.arguments import (
     check_hidden_sizes,
+    check_imitation,
     check_net_inputs,
     check_net_output,
     check_phase_encoding,
@@ -56,7 +57,7 @@ from tree_agents.nn_delayed_q.controller import FeatureReader, NetController
 from tree_agents.nn_delayed_q.delayed_q import encode_joint_actions
 from tree_agents.nn_delayed_q.delayed_q_loop import run_delayed_q_learning
 from tree_agents.nn_delayed_q.imitation import ImitationPhase
-from tree_agents.nn_delayed_q.imitation_loop import run_imitation
+from tree_agents.nn_delayed_q.imitation_loop import DaggerRounds, run_imitation
 from tree_agents.nn_delayed_q.imitation_trainer import ImitationTrainer
 from tree_agents.nn_delayed_q.make_env import plain_env
 from tree_agents.nn_delayed_q.phase_context import PhaseContext
@@ -103,6 +104,12 @@ class NNDelayedQ(BaseAlgorithm):
     :param imitation_max_examples: newest examples kept for training
     :param imitation_command_eps: in a command env, the share of phase 1's decisions that take a random
         command instead of the teacher's default, so that the nets learn how the command moves the teacher
+    :param imitation: phase 1's kind: ``"plain"`` (the paper's: the teacher drives, the nets learn its every step)
+        or ``"dagger"`` (its budget in ``dagger_rounds`` equal rounds; in round i the nets drive each control step
+        with probability 1 - beta_decay ** i, the teacher labels every visited state, the examples aggregate and
+        the nets are refit; every round runs, whatever the threshold)
+    :param dagger_rounds: DAgger's rounds, >= 1
+    :param beta_decay: DAgger's decay of the teacher's share per round, in [0, 1)
     :param hidden_sizes: the nets' sigmoid layers (the paper: (9, 3))
     :param phase_encoding: the nets' cycle-phase input, ``"linear"`` (the paper's t / cycle) or
         ``"sincos"`` (no jump at the cycle's wrap)
@@ -164,6 +171,9 @@ class NNDelayedQ(BaseAlgorithm):
         imitation_gradient_steps: int = 200,
         imitation_max_examples: int = 200_000,
         imitation_command_eps: float = 0.5,
+        imitation: str = "plain",
+        dagger_rounds: int = 5,
+        beta_decay: float = 0.5,
         hidden_sizes: Sequence[int] = (9, 3),
         phase_encoding: str = "linear",
         net_output: str = "step",
@@ -208,6 +218,7 @@ class NNDelayedQ(BaseAlgorithm):
         self.imitation_gradient_steps = check_int("imitation_gradient_steps", imitation_gradient_steps, 0)
         self.imitation_max_examples = check_int("imitation_max_examples", imitation_max_examples, 1)
         self.imitation_command_eps = check_fraction("imitation_command_eps", imitation_command_eps)
+        self.imitation, self.dagger_rounds, self.beta_decay = check_imitation(imitation, dagger_rounds, beta_decay)
         self.hidden_sizes = check_hidden_sizes(hidden_sizes)
         self.phase_encoding = check_phase_encoding(phase_encoding)
         self.net_output = check_net_output(net_output)
@@ -259,6 +270,8 @@ class NNDelayedQ(BaseAlgorithm):
         self.imitation_converged = False  # phase 1 met its threshold
         # (timesteps, per-joint held-out MSE, the same relative to the mean) after every chunk
         self.imitation_history: list[tuple[int, np.ndarray, np.ndarray]] = []
+        #: DAgger's rounds: (planned nets share, the share of control steps the nets drove)
+        self.dagger_shares: list[tuple[float, float]] = []
         self.exploration_rate = self.exploration_initial_eps
         self._training_env: DecisionVecEnv | None = None
         if _init_setup_model:
@@ -553,6 +566,12 @@ class NNDelayedQ(BaseAlgorithm):
             seed=self.seed,
         )
         commanded = self.action_set == "commands"
+        # Models saved before the option imitate the paper's way.
+        dagger = (
+            DaggerRounds(self.dagger_rounds, self.beta_decay)
+            if getattr(self, "imitation", "plain") == "dagger"
+            else None
+        )
         self._imitation = ImitationPhase(
             trainer,
             self.teacher,
@@ -568,8 +587,10 @@ class NNDelayedQ(BaseAlgorithm):
             ctx, self._imitation, trainer, self.imitation_history, reader=self.reader,
             joint_index=self.joint_index, joint_names=self.joint_names, action_space=self.decision_space,
             unit_action=self.unit_action, coordinated=self.coordinated, commanded=commanded,
-            command_eps=self.imitation_command_eps, budget_end=budget_end,
+            command_eps=self.imitation_command_eps, budget_end=budget_end, dagger=dagger,
         )  # fmt: skip
+        if dagger is not None:
+            self.dagger_shares = list(dagger.shares)
         if converged is not None:
             self.imitation_converged = converged
         return completed

@@ -49,6 +49,9 @@ class DecisionVecEnv(VecEnvWrapper):
         self.nets_share = 0.0
         #: put each control step's view and the teacher's output in ``info`` (imitation's labels)
         self.record = False
+        #: control steps stepped so far, and how many of them the nets drove (DAgger's mixing, measured)
+        self.control_steps = 0
+        self.nets_steps = 0
         self._obs: np.ndarray | None = None
         self._state: State | None = None
         self._decisions: np.ndarray | None = None
@@ -96,6 +99,8 @@ class DecisionVecEnv(VecEnvWrapper):
             use_nets = self._drivers()
             step = self.actor.step(obs, self._state, self._decisions, use_nets)
             obs, step_rewards, step_dones, step_infos = self.venv.step(step.actions)
+            self.control_steps += n
+            self.nets_steps += int(use_nets.sum())
             obs = np.asarray(obs, dtype=np.float32)
             state = step.state
             for i in range(n):
