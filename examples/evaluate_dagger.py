@@ -43,7 +43,8 @@ def play(act: Any, env: gym.Env, seed: int, stateful: bool) -> Any:
             return ended[0]
 
 
-def summary(records: list) -> dict[str, Any]:
+def summary(records: list, dt: float) -> dict[str, Any]:
+    """The figures of one agent's episodes; ``dt`` (s per control step) turns distance into speed."""
     gaits = [r.gait for r in records if r.gait is not None]
 
     def values(name: str) -> list[float]:
@@ -56,6 +57,8 @@ def summary(records: list) -> dict[str, Any]:
     figures: dict[str, Any] = {
         "distances": [round(r.distance, 2) for r in records],
         "mean_distance": float(np.mean([r.distance for r in records])),
+        # Mean forward speed per episode (distance over the episode's own duration), m/s.
+        "mean_speed": float(np.mean([r.distance / (r.length * dt) for r in records])),
         "falls": int(sum(r.fell for r in records)),
         "lengths": [int(r.length) for r in records],
         "gaits": [r.gait.gait if r.gait is not None else "n/a" for r in records],
@@ -79,17 +82,18 @@ def main() -> None:
     from tree_agents.dagger import DAgger, make_teacher
 
     env = gym.make(args.env, **BalancedGait.env_kwargs())
+    dt = float(env.unwrapped.dt)
     spec = "balanced-gait" if args.teacher == "balanced-gait" else {"residual": {"folder": args.teacher}}
     out: dict[str, Any] = {"seeds": args.seeds, "env": args.env, "aid": "no aid"}
     start = time.perf_counter()
     teacher = make_teacher(spec, env)
-    out["teacher"] = {"name": args.teacher, **summary([play(teacher, env, s, True) for s in args.seeds])}
+    out["teacher"] = {"name": args.teacher, **summary([play(teacher, env, s, True) for s in args.seeds], dt)}
     for path in args.students:
         try:
             model = DAgger.load(path, device="cpu")
         except (KeyError, ValueError, TypeError):
             model = PPO.load(path, device="cpu")
-        figures = summary([play(model, env, s, False) for s in args.seeds])
+        figures = summary([play(model, env, s, False) for s in args.seeds], dt)
         figures["share_of_teacher"] = figures["mean_distance"] / out["teacher"]["mean_distance"]
         out[path] = figures
     out["wall_s"] = time.perf_counter() - start

@@ -235,9 +235,16 @@ def test_the_yaml_entry_is_balanced_gaits_env():
         BalancedGait(env)
 
 
-def test_the_shipped_student_walks_through_enjoy_with_no_controller(monkeypatch):
-    """``enjoy -f pretrained --algo dagger``: the shipped student walks a full episode of at least 15 m, and no
-    controller (BalancedGait, a residual or controller wrapper) is built anywhere in the loop."""
+#: The shipped controller-free walkers (``pretrained/dagger/HumanoidWalk-v1_<n>``), by run number.
+SHIPPED = sorted(
+    int(p.name.rpartition("_")[2]) for p in (ROOT / "pretrained" / "dagger").glob("HumanoidWalk-v1_*") if p.is_dir()
+)
+
+
+@pytest.mark.parametrize("exp_id", SHIPPED)
+def test_a_shipped_student_walks_through_enjoy_with_no_controller(monkeypatch, exp_id):
+    """``enjoy -f pretrained --algo dagger --exp-id n``: each shipped student walks a full episode of at least
+    15 m, and no controller (BalancedGait, a residual or controller wrapper) is built anywhere in the loop."""
     import baselines.balanced_gait
     import humanoid_walk_env.wrappers as wrappers
     from humanoid_walk_cli.enjoy import watch
@@ -252,6 +259,6 @@ def test_the_shipped_student_walks_through_enjoy_with_no_controller(monkeypatch)
             _original(self, *args, **kwargs)
 
         monkeypatch.setattr(cls, "__init__", spy)
-    (episode,) = watch(str(ROOT / "pretrained"), "dagger", "HumanoidWalk-v1", episodes=1, seed=0)
+    (episode,) = watch(str(ROOT / "pretrained"), "dagger", "HumanoidWalk-v1", episodes=1, seed=0, exp_id=exp_id)
     assert built == []
     assert not episode.fell and episode.length == 1000 and episode.distance >= 15.0, episode
