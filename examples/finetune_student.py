@@ -4,11 +4,16 @@ regulariser against forgetting the student buys. One run per call; its greedy ev
 - ``--warmup-steps N``: the critic learns alone for the first N control steps (the actor and log_std frozen):
   the student's critic head was never trained, and its first advantages are noise.
 - ``--log-std S``: the exploration noise's log standard deviation at the start (the student's is -2).
-- ``--imitation-coef C --imitation-steps N``: after each PPO update, gradient steps on ``C_t`` times the MSE
-  between the policy's greedy action and the frozen student's on the rollout's states, ``C_t`` falling
-  linearly from C to 0 over N control steps.
+- ``--imitation-coef C --imitation-steps N``: after each PPO update, ``--imitation-epochs`` passes of gradient
+  steps on ``C_t`` times the frozen student's greedy action's squared error under the policy's Gaussian,
+  ``sum((mean - student)^2) / (2 std^2)`` (the student's negative log-likelihood without its log-std term, so in
+  the units of PPO's log-probability loss and with no pull on the exploration noise), on the rollout's states;
+  ``C_t`` falls linearly from C to 0 over N control steps. Skipped while the actor is frozen (warm-up).
 - ``--residual-scale R``: instead of fine-tuning the student, a fresh PPO learns a residual over the frozen
   student (``ResidualActions`` with the student as its controller), as the residual walker does over BalancedGait.
+- ``--train-env``: ``HumanoidWalk-v1`` (with ``BalancedGait.env_kwargs()``, the student's env) or
+  ``HumanoidWalkPerturbed-v2`` (v2 registers the same body, servos and no aid; each episode draws a friction, a
+  slope, maybe ice, and two pushes). The evaluation is always nominal ``HumanoidWalk-v1``.
 
 The evaluation (every ``--eval-freq`` steps, greedy, full episodes on ``--eval-seeds``, never held out) keeps
 the best model (all episodes full, then the farthest mean) as ``best_model.zip``.
@@ -39,10 +44,14 @@ from humanoid_walk_env.wrappers import ResidualActions, WalkingReward
 from tree_agents.dagger import DAgger, evaluate_student, ppo_from_student
 from tree_agents.dagger.policies import mean_action
 
+#: The envs fine-tuning may train in; both give the student's observation and action spaces.
+TRAIN_ENVS = {"HumanoidWalk-v1": BalancedGait.env_kwargs(), "HumanoidWalkPerturbed-v2": {}}
+
 
 class ImitationPPO(PPO):
-    """PPO plus, after each update, ``imitation_epochs`` passes of ``coef_t * MSE(policy mean, student mean)``
-    over the rollout's states; ``coef_t`` falls linearly from ``imitation_coef`` to 0 over ``imitation_steps``."""
+    """PPO plus, after each update, ``imitation_epochs`` passes of ``coef_t * sum((mean - student)^2) / (2 std^2)``
+    over the rollout's states (std detached); ``coef_t`` falls linearly from ``imitation_coef`` to 0 over
+    ``imitation_steps``."""
 
     imitation_coef: float = 0.0
     imitation_steps: int = 1
@@ -56,18 +65,23 @@ class ImitationPPO(PPO):
         super().train()
         coef = self.coef()
         self.logger.record("train/imitation_coef", coef)
-        if coef <= 0.0 or self.student is None:
-            return
+        actor = list(self.policy.action_net.parameters())
+        if coef <= 0.0 or self.student is None or not any(p.requires_grad for p in actor):
+            return  # nothing to pull back (or the actor is frozen in the critic's warm-up)
+        # PPO's gradient on the mean is (a - mean) / std^2 per entry; dividing the squared error by 2 std^2
+        # puts the imitation term in the same units, so C near 1 weighs it like the policy loss.
+        variance = 2.0 * th.exp(2.0 * self.policy.log_std.detach())
         losses = []
         for _ in range(self.imitation_epochs):
             for batch in self.rollout_buffer.get(self.batch_size):
                 with th.no_grad():
                     target = mean_action(self.student, batch.observations)
-                loss = coef * th.nn.functional.mse_loss(mean_action(self.policy, batch.observations), target)
+                error = (mean_action(self.policy, batch.observations) - target) ** 2
+                loss = coef * (error / variance).sum(dim=1).mean()
                 self.policy.optimizer.zero_grad()
                 loss.backward()
                 self.policy.optimizer.step()
-                losses.append(loss.item() / coef)
+                losses.append(float(error.detach().mean()))
         self.logger.record("train/imitation_mse", float(np.mean(losses)))
 
 
@@ -150,6 +164,8 @@ def main() -> None:
     parser.add_argument("--warmup-steps", type=int, default=0)
     parser.add_argument("--imitation-coef", type=float, default=0.0)
     parser.add_argument("--imitation-steps", type=int, default=100_000)
+    parser.add_argument("--imitation-epochs", type=int, default=5)
+    parser.add_argument("--train-env", choices=sorted(TRAIN_ENVS), default="HumanoidWalk-v1")
     parser.add_argument("--residual-scale", type=float, default=0.0)
     parser.add_argument("--learning-rate", type=float, default=1e-4)
     parser.add_argument("--eval-freq", type=int, default=20_000)
@@ -159,6 +175,11 @@ def main() -> None:
     th.set_num_threads(1)
     args.out.mkdir(parents=True, exist_ok=True)
     student = DAgger.load(args.student, device="cpu")
+    env_id, env_kwargs = args.train_env, TRAIN_ENVS[args.train_env]
+    probe = gym.make(env_id, **env_kwargs)
+    if probe.observation_space != student.observation_space or probe.action_space != student.action_space:
+        raise ValueError(f"--train-env: {env_id}'s spaces are not the student's")
+    probe.close()
     reward = {"target_speed": args.target_speed, "fall_penalty": args.fall_penalty}
     ppo_kwargs = {"n_steps": 1024, "batch_size": 256, "n_epochs": 5, "seed": args.seed, "device": "cpu"}
     if args.residual_scale > 0:
@@ -167,8 +188,7 @@ def main() -> None:
         def wrap(env: gym.Env) -> gym.Env:
             return WalkingReward(ResidualActions(env, controller, args.residual_scale, append_phase=False), **reward)
 
-        venv = make_vec_env("HumanoidWalk-v1", args.n_envs, args.seed, env_kwargs=BalancedGait.env_kwargs(),
-                            wrapper_class=wrap)  # fmt: skip
+        venv = make_vec_env(env_id, args.n_envs, args.seed, env_kwargs=env_kwargs, wrapper_class=wrap)
         model = PPO("MlpPolicy", venv, learning_rate=args.learning_rate,
                     policy_kwargs={"net_arch": [64, 64], "log_std_init": -1.0}, **ppo_kwargs)  # fmt: skip
         model.policy.action_net.weight.data.mul_(0.01)  # the residual starts near 0: the student's walk
@@ -181,13 +201,14 @@ def main() -> None:
                 1,
             )
     else:
-        venv = make_vec_env("HumanoidWalk-v1", args.n_envs, args.seed, env_kwargs=BalancedGait.env_kwargs(),
-                            wrapper_class=WalkingReward, wrapper_kwargs=reward)  # fmt: skip
+        venv = make_vec_env(env_id, args.n_envs, args.seed, env_kwargs=env_kwargs, wrapper_class=WalkingReward,
+                            wrapper_kwargs=reward)  # fmt: skip
         model = ppo_from_student(args.student, venv, log_std=args.log_std, learning_rate=args.learning_rate,
                                  **ppo_kwargs)  # fmt: skip
         if args.imitation_coef > 0:
             model.__class__ = ImitationPPO
             model.imitation_coef, model.imitation_steps = args.imitation_coef, args.imitation_steps
+            model.imitation_epochs = args.imitation_epochs
             model.student = copy.deepcopy(model.policy).requires_grad_(False)
 
         def act_of(m: Any):
