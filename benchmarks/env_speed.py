@@ -1,11 +1,11 @@
 """env.step() per second of HumanoidWalkEnv beside a bare PyBullet loop on the same body.
 
-The bare loop is this engine's speed limit for the task: it loads the same MJCF and plane, steps
-with the same frame skip (one stepSimulation of ``frame_skip`` sub-steps), sends the same motor
-command and reads the same state (base pose and velocity, joint states, foot contacts, foot
-links) with raw pybullet calls, and does nothing else. Peers, when installed, run in the same
-process: PyBullet's HumanoidBulletEnv-v0 (pybullet_envs) and Gymnasium's MuJoCo Humanoid-v5
-(``pip install -e ".[bench]"`` brings mujoco).
+The bare loop is this engine's speed limit for the task (``humanoid_walk_env.bare_loop``, which ``compare
+--demo`` also times): it loads the same MJCF and plane, steps with the same frame skip (one stepSimulation
+of ``frame_skip`` sub-steps), sends the same motor command and reads the same state (base pose and
+velocity, joint states, foot contacts, foot links) with raw pybullet calls, and does nothing else.
+Peers, when installed, run in the same process: PyBullet's HumanoidBulletEnv-v0 (pybullet_envs) and
+Gymnasium's MuJoCo Humanoid-v5 (``pip install -e ".[bench]"`` brings mujoco).
 Rates are compared as ratios measured in one run, since the machines are shared and noisy. ``--clock process``
 times each loop by this process's CPU time instead of the wall clock: on a machine whose cores other jobs
 share, the wall clock also counts the time the process waited for a core (under a load of 15 on 2 cores
@@ -29,72 +29,11 @@ import pybullet
 import pybullet_data
 
 import humanoid_walk_env  # noqa: F401  (registers the env ids)
-from humanoid_walk_env.body import MODELS, POSITION_GAIN, VELOCITY_GAIN, torque_limit
+from humanoid_walk_env.bare_loop import bare_loop_rate
+from humanoid_walk_env.body import MODELS
 
 #: The clock every loop is timed by (``--clock``).
 _clock = time.perf_counter
-
-
-def bare_loop_rate(
-    control: str, steps: int, frame_skip: int = 4, physics_hz: float = 240.0, env_id: str = "HumanoidWalk-v0",
-    physics_rate_contacts: bool = False,
-) -> float:
-    """The bare loop of one control mode. ``physics_rate_contacts``: the same work as the env's default, which
-    counts the foot contacts after every physics step: one ``stepSimulation`` per physics step, each followed
-    by one ``getContactPoints`` (a torque command resent before each, since it lasts one call); otherwise one
-    call of ``frame_skip`` sub-steps and one contact read per control step (the env's
-    ``physics_rate_contacts=False``)."""
-    model = gym.spec(env_id).kwargs.get("model", "humanoid17")
-    cid = pybullet.connect(pybullet.DIRECT)
-    pybullet.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=cid)
-    pybullet.setGravity(0, 0, -9.81, physicsClientId=cid)
-    calls = frame_skip if physics_rate_contacts else 1
-    pybullet.setPhysicsEngineParameter(
-        fixedTimeStep=frame_skip / (physics_hz * calls), numSubSteps=frame_skip // calls, physicsClientId=cid
-    )
-    plane = pybullet.loadURDF("plane.urdf", physicsClientId=cid)
-    body = pybullet.loadMJCF(MODELS[model], physicsClientId=cid)[0]
-    ids, names, mids = [], [], []
-    for j in range(pybullet.getNumJoints(body, physicsClientId=cid)):
-        info = pybullet.getJointInfo(body, j, physicsClientId=cid)
-        if info[2] == pybullet.JOINT_REVOLUTE:
-            ids.append(j)
-            names.append(info[1].decode())
-            mids.append(0.5 * (info[8] + info[9]))  # the target of a zero action
-        if info[12] == b"left_foot":
-            left = j
-        if info[12] == b"right_foot":
-            right = j
-    n = len(ids)
-    forces = [torque_limit(name) for name in names]
-    start_z = gym.make(env_id).unwrapped.body.start_position[2]
-    pybullet.resetBasePositionAndOrientation(body, (0, 0, start_z), (0, 0, 0, 1), physicsClientId=cid)
-    pybullet.setJointMotorControlArray(body, ids, pybullet.VELOCITY_CONTROL, forces=[0.0] * n, physicsClientId=cid)
-    start = pybullet.saveState(physicsClientId=cid)
-    targets = mids
-    t0 = _clock()
-    for i in range(steps):
-        if control == "position":
-            pybullet.setJointMotorControlArray(
-                body, ids, pybullet.POSITION_CONTROL, targetPositions=targets, forces=forces,
-                positionGains=[POSITION_GAIN] * n, velocityGains=[VELOCITY_GAIN] * n, physicsClientId=cid,
-            )  # fmt: skip
-        for k in range(calls):
-            if control != "position" and (k == 0 or calls > 1):
-                pybullet.setJointMotorControlArray(
-                    body, ids, pybullet.TORQUE_CONTROL, forces=[0.0] * n, physicsClientId=cid
-                )
-            pybullet.stepSimulation(physicsClientId=cid)
-            pybullet.getContactPoints(bodyA=body, bodyB=plane, physicsClientId=cid)
-        z = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)[0][2]
-        pybullet.getBaseVelocity(body, physicsClientId=cid)
-        pybullet.getJointStates(body, ids, physicsClientId=cid)
-        pybullet.getLinkStates(body, [left, right], physicsClientId=cid)
-        if z < 0.8 or i % 1000 == 999:  # the env's episode end: fallen, or the time limit
-            pybullet.restoreState(start, physicsClientId=cid)
-    rate = steps / (_clock() - t0)
-    pybullet.disconnect(cid)
-    return rate
 
 
 def record_pd_commands(
@@ -273,8 +212,9 @@ def main() -> None:
         # in one call and reads the contacts once; the aid's torques are extra work against the default's loop.
         bare = bare_one = plain = one_call = aided = 0.0
         for _ in range(args.repeats):
-            bare = max(bare, bare_loop_rate(control, args.steps, env_id=env_id, physics_rate_contacts=True))
-            bare_one = max(bare_one, bare_loop_rate(control, args.steps, env_id=env_id))
+            every_substep = bare_loop_rate(control, args.steps, env_id=env_id, physics_rate_contacts=True, clock=_clock)
+            bare = max(bare, every_substep)
+            bare_one = max(bare_one, bare_loop_rate(control, args.steps, env_id=env_id, clock=_clock))
             plain = max(plain, env_rate(gym.make(env_id, control=control).unwrapped, args.steps))
             fast_env = gym.make(env_id, control=control, physics_rate_contacts=False).unwrapped
             one_call = max(one_call, env_rate(fast_env, args.steps))

@@ -165,9 +165,10 @@ def build_parser() -> argparse.ArgumentParser:
     comp.add_argument(
         "--demo",
         action="store_true",
-        help="preset of `make demo`: on HumanoidWalk-v1 with no aid, BalancedGait, a short residual-PPO training over "
-        "it (2 seeds) and the shipped residual-PPO walker on the same seeds, then a GIF of it (about 5 minutes on "
-        "2 cores)",
+        help="preset of `make demo`: on HumanoidWalk-v1 with no aid, BalancedGait, a DAgger student of it trained here "
+        "(9,000 labels) and a short residual-PPO training over it (seed 0 each), the shipped DAgger student and "
+        "residual-PPO walker on BalancedGait's seeds, then a GIF of the teacher and the students side by side; prints "
+        "this machine's bare-loop speed beside the wall time (sized for 5 minutes at a bare loop of 650 steps/s)",
     )
     comp.add_argument(
         "--yaml-entry",
@@ -362,6 +363,7 @@ def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
         pretrained_folder=args.pretrained_folder,
         fixed_control_steps=base.fixed_control_steps if args.n_timesteps is None else None,
         eval_freq=args.eval_freq if args.eval_freq is not None else base.eval_freq,
+        per_algo=_per_algo(algos, base.per_algo, args),
     )
     if config.control_steps < 1:
         raise UsageError(f"-n/--n-timesteps: must be >= 1 control step, got {config.control_steps}")
@@ -372,14 +374,17 @@ def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
             raise UsageError("--pretrained: not with --storage (a shared study queues training runs only)")
 
         return compare_on_study(config, args.storage, args.study_name, args.heartbeat)
-    code = compare(config)
+    if args.demo:
+        from humanoid_walk_cli.compare.demo import run_demo
+
+        code = run_demo(config)  # the comparison timed against this machine's bare loop, then the clip
+    else:
+        code = compare(config)
     if code == 0:
         print(
             f"compare: wrote {config.out}/forward_velocity.png, results.md, results.csv; "
             f"tensorboard --logdir {config.out}/tb"
         )
-    if code == 0 and args.demo:
-        _demo_gif(config)
     if code == 0 and args.robustness is not None:
         _compare_robustness(config, args.robustness)
     return code
@@ -405,6 +410,17 @@ def _compare_robustness(config: Any, preset: str) -> None:
     print(f"compare: wrote {', '.join(str(p) for p in written)}")
 
 
+def _per_algo(algos: Sequence[str], per_algo: dict[str, Any], args: argparse.Namespace) -> dict[str, Any]:
+    """A preset's per-agent settings for the agents compared, less the budget where -n gives one and the
+    evaluation frequency where --eval-freq does."""
+    given = {"control_steps": args.n_timesteps, "eval_freq": args.eval_freq}
+    return {
+        algo: {key: value for key, value in settings.items() if given.get(key) is None}
+        for algo, settings in per_algo.items()
+        if algo in algos
+    }
+
+
 def _yaml_entries(given: list[str]) -> dict[str, str]:
     """``["ppo:{env}-residual"]`` -> ``{"ppo": "{env}-residual"}`` (the entry kept as typed, not parsed as YAML).
 
@@ -428,27 +444,6 @@ def _ladder_levels(given: list[str] | None, default: Sequence[float]) -> list[fl
     if [g.lower() for g in given] == ["none"]:
         return []
     return check_levels(given, "--ladder-levels")
-
-
-def _demo_gif(config: Any) -> None:
-    """The demo's clip: the shipped ``DEMO_GIF_ALGO`` walker (else the first trained seed of it) walking
-    greedily, as ``enjoy --video`` films it."""
-    from humanoid_walk_cli.compare.run import DEMO_GIF_ALGO
-    from humanoid_walk_cli.enjoy import watch
-
-    env_id = config.envs[0]  # one clip: the first ground's
-    if DEMO_GIF_ALGO in config.pretrained:
-        folder, exp_id, what = config.pretrained_folder, 0, f"the shipped {DEMO_GIF_ALGO} walker"
-    elif DEMO_GIF_ALGO in config.algos:
-        folder, exp_id, what = f"{config.out}/logs", 1, f"{DEMO_GIF_ALGO} seed 0"
-    else:
-        return
-    gif = f"{config.out}/{DEMO_GIF_ALGO.replace('-', '_')}_walk.gif"
-    (result,) = watch(folder, DEMO_GIF_ALGO, env_id, exp_id=exp_id, video=gif, seed=0)
-    print(
-        f"compare: {gif}: {what} on {env_id}, greedy, no aid, {result.distance:.1f} m at {result.velocity:.2f} m/s "
-        f"over {result.length} control steps (the GIF shows its first seconds)"
-    )
 
 
 def main(argv: Sequence[str] | None = None) -> int:

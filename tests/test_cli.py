@@ -310,19 +310,30 @@ def test_demo_and_quick_are_exclusive_presets(tmp_path: pathlib.Path) -> None:
 
 
 def test_demo_preset_is_the_unaided_v1_headline() -> None:
-    from humanoid_walk_cli.compare.run import DEMO, DEMO_GIF_ALGO, CompareConfig, runs_of, shipped_plays
+    from humanoid_walk_cli.compare.demo import demo_panels
+    from humanoid_walk_cli.compare.run import DEMO, CompareConfig, runs_of, shipped_plays
 
     config = CompareConfig(**{**DEMO, "pretrained_folder": str(pathlib.Path(__file__).parent.parent / "pretrained")})
     runs = [(r.config.algo, r.config.seed, r.config.control_steps, r.config.yaml_entry) for r in runs_of(config)]
     assert sorted(runs) == sorted(
-        [("ppo", 0, 24_000, "HumanoidWalk-v1-residual"), ("ppo", 1, 24_000, "HumanoidWalk-v1-residual"),
-         ("balanced-gait", 0, 6_000, None), ("balanced-gait", 1, 6_000, None)]
+        [("ppo", 0, 12_000, "HumanoidWalk-v1-residual"), ("dagger", 0, 9_000, None),
+         ("balanced-gait", 0, 3_000, None), ("balanced-gait", 1, 3_000, None)]
     )  # fmt: skip
     assert all(not r.env_kwargs["balance_assist"] for r in runs_of(config))  # no aid anywhere
-    # The short training's learning curve: greedy evaluations every 6,000 steps (the learners only).
-    assert {(r.config.algo, r.config.eval_freq) for r in runs_of(config)} == {("ppo", 6000), ("balanced-gait", 0)}
-    # The shipped residual PPO is played on BalancedGait's seeds, and filmed.
+    # The DAgger student: BalancedGait's (dagger.yml's v1 entry), 3 rounds of 3,000 labels, its best round kept.
+    (dagger,) = [r for r in runs_of(config) if r.config.algo == "dagger"]
+    assert dagger.settings.algo_kwargs["teacher"] == "balanced-gait"
+    assert dagger.settings.algo_kwargs["steps_per_round"] == 3000
+    # Residual PPO's learning curve: greedy evaluations every 6,000 steps (DAgger evaluates itself every round).
+    assert {(r.config.algo, r.config.eval_freq) for r in runs_of(config)} == {
+        ("ppo", 6000), ("dagger", 0), ("balanced-gait", 0)
+    }  # fmt: skip
+    # The shipped DAgger student and residual PPO are played on BalancedGait's seeds.
     assert [(p.algo, p.env_id, p.seed) for p in shipped_plays(config)] == [
-        ("ppo", "HumanoidWalk-v1", 0), ("ppo", "HumanoidWalk-v1", 1)
+        ("dagger", "HumanoidWalk-v1", 0), ("dagger", "HumanoidWalk-v1", 1),
+        ("ppo", "HumanoidWalk-v1", 0), ("ppo", "HumanoidWalk-v1", 1),
     ]  # fmt: skip
-    assert DEMO_GIF_ALGO in config.pretrained
+    # The clip: the teacher, the student trained here, the shipped student.
+    assert [(p.algo, p.folder.endswith("logs")) for p in demo_panels(config)] == [
+        ("balanced-gait", True), ("dagger", True), ("dagger", False)
+    ]  # fmt: skip

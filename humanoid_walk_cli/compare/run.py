@@ -54,6 +54,9 @@ class CompareConfig:
         drawn in ``eval_curve.png`` beside the fixed policies' and the shipped walkers' evaluations); 0: none
     :param fixed_control_steps: the fixed policies' budget (they learn nothing: a shorter run shows their level);
         None: ``control_steps``
+    :param per_algo: algo -> settings of its runs over the comparison's (``PER_ALGO_KEYS``): ``control_steps`` (a
+        DAgger student's labelled steps cost more than PPO's: the teacher acts and labels each), ``eval_freq``, and
+        ``hyperparams`` (overrides of its YAML entry, as ``train --hyperparams``)
     """
 
     envs: Sequence[str] = COMPARE_ENV_IDS
@@ -74,6 +77,11 @@ class CompareConfig:
     pretrained_folder: str = "pretrained"
     fixed_control_steps: int | None = None
     eval_freq: int = 0
+    per_algo: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+
+#: What ``CompareConfig.per_algo`` may set for one agent.
+PER_ALGO_KEYS = ("control_steps", "eval_freq", "hyperparams")
 
 
 #: ``--quick``: every agent on both grounds, 2 seeds, 2,000 control steps (33 s simulated) per run.
@@ -85,28 +93,38 @@ QUICK = {
     "ladder_levels": QUICK_LEVELS,
 }
 
-#: ``--demo`` (``make demo``): the unaided v1 headline in about 5 minutes on 2 cores: BalancedGait (the hand-made
-#: controller, no aid), a short residual-PPO training over it (ppo.yml's HumanoidWalk-v1-residual: its learning
-#: curve, 2 seeds), and the shipped residual-PPO walker (pretrained/ppo/HumanoidWalk-v1_<n>, trained for longer)
-#: played beside BalancedGait on the same reset seeds. Left out: the slippery ground, the other learners, the
-#: aided v0 comparison (``compare`` without ``--demo``) and the aid ladder.
+#: ``--demo`` (``make demo``): the unaided v1 headline within 5 minutes on a 2-core machine whose bare PyBullet loop
+#: runs 650 control steps/s (``compare.demo``): BalancedGait (the hand-made controller, no aid); a DAgger student
+#: of it trained here (dagger.yml's HumanoidWalk-v1 with a small budget: 3 rounds of 3,000 labels, its best round
+#: chosen on one episode of at most 10 s), which walks with no controller at run time; a short residual-PPO
+#: training over BalancedGait (ppo.yml's HumanoidWalk-v1-residual: its learning curve); and the shipped DAgger
+#: student (pretrained/dagger/HumanoidWalk-v1_1, 100k labels) and residual-PPO walker (pretrained/ppo, trained for
+#: longer) played beside BalancedGait on the same reset seeds. Then the clip (``compare.demo.GIF_NAME``): the
+#: teacher, the student trained here and the shipped student side by side. One seed of each learner, so that the
+#: two fit the two cores side by side. Left out: the slippery ground, the other learners, the aided v0 comparison
+#: (``compare`` without ``--demo``) and the aid ladder.
 DEMO = {
     "envs": ("HumanoidWalk-v1",),
-    "algos": ("balanced-gait", "ppo"),
+    "algos": ("balanced-gait", "dagger", "ppo"),
     "yaml_entries": {"ppo": "{env}-residual"},
-    "pretrained": ("ppo",),
-    "seeds": 2,
-    "fixed_seeds": 2,  # BalancedGait and the shipped walker on the same 2 reset seeds
-    "control_steps": 24_000,
-    "fixed_control_steps": 6_000,  # BalancedGait learns nothing: 100 s of walking shows its level
-    "eval_freq": 6_000,  # the learning curve: a greedy episode at 0, 6k, 12k, 18k and 24k steps
+    "pretrained": ("dagger", "ppo"),
+    "seeds": 1,
+    "fixed_seeds": 2,  # BalancedGait and the shipped walkers on the same 2 reset seeds
+    "control_steps": 12_000,
+    "fixed_control_steps": 3_000,  # BalancedGait learns nothing: 50 s of walking shows its level
+    "per_algo": {
+        "dagger": {
+            "control_steps": 9_000,  # labelled control steps: 3 rounds of 3,000
+            "eval_freq": 0,  # it evaluates itself after every round (on eval_seeds) and keeps the best round
+            "hyperparams": {"steps_per_round": 3_000, "eval_seeds": [500], "eval_max_steps": 600},
+        }
+    },
+    "eval_freq": 6_000,  # residual PPO's learning curve: a greedy evaluation at 0, 6k and 12k steps
     "interval_seconds": 10.0,
     "eval_steps": 1000,
     "out": "results/demo",
     "ladder_levels": (),  # no aid on v1: the ladder (aid levels) is v0's story
 }
-#: ``--demo`` films this agent walking, greedily, after the comparison: the shipped residual PPO.
-DEMO_GIF_ALGO = "ppo"
 
 
 def runs_of(config: CompareConfig) -> list[PreparedRun]:
@@ -126,6 +144,13 @@ def runs_of(config: CompareConfig) -> list[PreparedRun]:
     for algo in config.yaml_entries:
         if algo not in config.algos:
             raise UsageError(f"--yaml-entry: {algo!r} is not one of the compared --algos {list(config.algos)}")
+    for algo, settings in config.per_algo.items():
+        get_algo(algo)
+        unknown = sorted(set(settings) - set(PER_ALGO_KEYS))
+        if unknown:
+            raise UsageError(f"per_algo: {algo}: unknown setting(s) {unknown}; allowed: {', '.join(PER_ALGO_KEYS)}")
+        if settings.get("control_steps", 1) < 1:
+            raise UsageError(f"per_algo: {algo}'s control_steps must be >= 1, got {settings['control_steps']}")
     out = pathlib.Path(config.out)
     runs = [
         prepare(
@@ -137,13 +162,14 @@ def runs_of(config: CompareConfig) -> list[PreparedRun]:
                 log_folder=str(out / "logs"),
                 tensorboard_log=str(out / "tb"),
                 env_kwargs=dict(config.env_kwargs),
+                hyperparams=dict(config.per_algo.get(algo, {}).get("hyperparams", {})),
                 interval_seconds=config.interval_seconds,
                 eval_steps=config.eval_steps,
                 save_freq=config.save_freq,
                 run_id=seed + 1,
                 ladder_levels=list(config.ladder_levels) or None,
                 yaml_entry=_entry_of(config, algo, env_id),
-                eval_freq=config.eval_freq if get_algo(algo).learner else 0,
+                eval_freq=_eval_freq_of(config, algo),
             )
         )
         for env_id in config.envs
@@ -188,7 +214,15 @@ def shipped_plays(config: CompareConfig) -> list[Any]:
     return plays
 
 
+def _eval_freq_of(config: CompareConfig, algo: str) -> int:
+    if not get_algo(algo).learner:
+        return 0
+    return int(config.per_algo.get(algo, {}).get("eval_freq", config.eval_freq))
+
+
 def _budget_of(config: CompareConfig, algo: str) -> int:
+    if "control_steps" in config.per_algo.get(algo, {}):
+        return int(config.per_algo[algo]["control_steps"])
     if config.fixed_control_steps is not None and not get_algo(algo).learner:
         return config.fixed_control_steps
     return config.control_steps
@@ -201,9 +235,11 @@ def _seeds_of(config: CompareConfig, algo: str) -> int:
 
 
 def _fixed_budget_text(config: CompareConfig) -> str:
-    if config.fixed_control_steps is None or config.fixed_control_steps == config.control_steps:
-        return ""
-    return f" ({config.fixed_control_steps} for the fixed policies)"
+    own = {a: s["control_steps"] for a, s in config.per_algo.items() if a in config.algos and "control_steps" in s}
+    parts = [f"{algo}: {n}" for algo, n in own.items()]
+    if config.fixed_control_steps is not None and config.fixed_control_steps != config.control_steps:
+        parts.append(f"{config.fixed_control_steps} for the fixed policies")
+    return f" ({'; '.join(parts)})" if parts else ""
 
 
 def _seeds_text(config: CompareConfig) -> str:

@@ -1,0 +1,165 @@
+"""``compare --demo`` (``make demo``): the comparison of the ``DEMO`` preset, timed against this machine's bare
+PyBullet loop, then the clip of the DAgger student walking alone beside its teacher.
+
+A wall time means little without the machine's speed, so the demo times the bare loop first
+(``humanoid_walk_env.bare_loop.machine_speed``) and prints both, with the wall time scaled to a machine whose bare
+loop runs ``SLOW_MACHINE`` control steps per second: the demo is sized to stay within ``GOAL_SECONDS`` there.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import pathlib
+import time
+from dataclasses import dataclass
+from typing import Any
+
+#: The bare-loop speed (control steps per second) of the slowest machine the demo is sized for, and its goal there.
+SLOW_MACHINE = 650.0
+GOAL_SECONDS = 300.0
+#: The bare loop's measurement: the best of this many runs of this many control steps (about 5 s at 1,300 steps/s).
+SPEED_REPEATS = 3
+SPEED_STEPS = 2000
+#: The clip's file in the output folder.
+GIF_NAME = "dagger_walk.gif"
+#: The reset seed of the clip: the evaluation seed of seed 0's runs (``train``'s evaluation resets from seed + 10000).
+GIF_SEED = 10_000
+
+
+@dataclass(frozen=True)
+class DemoTiming:
+    """How long the demo took, and on how fast a machine.
+
+    :param bare_loop: this machine's bare-loop speed, control steps per second, measured at the start and at the
+        end (a shared machine's load moves in between)
+    :param wall_seconds: the demo's wall time, both measurements of the bare loop included
+    :param cpu_seconds: CPU time (user + sys) of the demo's process and its workers
+    :param cores: the machine's cores
+    :param load: the 1-minute load average at the start and at the end (nan where the platform has none)
+    """
+
+    bare_loop: tuple[float, float]
+    wall_seconds: float
+    cpu_seconds: float
+    cores: int = 2
+    load: tuple[float, float] = (math.nan, math.nan)
+
+    @property
+    def speed(self) -> float:
+        """The machine's bare-loop speed during the demo: the mean of the two measurements."""
+        return 0.5 * (self.bare_loop[0] + self.bare_loop[1])
+
+    @property
+    def scaled_seconds(self) -> float:
+        """The wall time on a machine whose bare loop runs ``SLOW_MACHINE`` steps/s: this one's, in proportion."""
+        return self.wall_seconds * self.speed / SLOW_MACHINE
+
+    def describe(self) -> str:
+        """The console's and ``results.md``'s line."""
+        verdict = "met" if self.scaled_seconds <= GOAL_SECONDS else "missed"
+        busy = self.cpu_seconds / (self.cores * self.wall_seconds)
+        return (
+            f"wall time {self.wall_seconds:.0f} s, CPU {self.cpu_seconds:.0f} s (user + sys of all its processes: "
+            f"{busy:.0%} of {self.cores} cores' time); this machine's bare PyBullet loop ran {self.bare_loop[0]:.0f} "
+            f"control steps/s at the start and {self.bare_loop[1]:.0f} at the end (mean {self.speed:.0f}); scaled to "
+            f"a bare loop of {SLOW_MACHINE:.0f} steps/s: {self.wall_seconds:.0f} s x {self.speed:.0f} / "
+            f"{SLOW_MACHINE:.0f} = {self.scaled_seconds:.0f} s (goal <= {GOAL_SECONDS:.0f} s: {verdict}); load "
+            f"average {self.load[0]:.1f} at the start, {self.load[1]:.1f} at the end"
+        )
+
+
+def run_demo(config: Any, clip_seconds: float | None = None, speed_steps: int = SPEED_STEPS) -> int:
+    """Time the bare loop, run the comparison, film the clip, time the bare loop again, and print (and add to
+    ``results.md``) the timing.
+
+    :param config: the comparison (``CompareConfig`` of the ``DEMO`` preset, or a smaller one in tests)
+    :param clip_seconds: simulated seconds of the clip (None: ``side_by_side.SECONDS``)
+    :param speed_steps: control steps of each of the bare loop's timed runs
+    :return: the comparison's exit code
+    """
+    from humanoid_walk_cli.compare.run import compare
+
+    start, cpu_start, load_start = time.perf_counter(), _cpu_seconds(), _load()
+    first = _bare_loop(speed_steps, "at the start")
+    code = compare(config)
+    if code == 0:
+        film_demo(config, clip_seconds)
+    last = _bare_loop(speed_steps, "at the end")
+    wall, cpu = time.perf_counter() - start, _cpu_seconds() - cpu_start
+    timing = DemoTiming((first, last), wall, cpu, os.cpu_count() or 1, (load_start, _load()))
+    print(f"demo: {timing.describe()}", flush=True)
+    results = pathlib.Path(config.out) / "results.md"
+    if code == 0 and results.exists():
+        results.write_text(results.read_text() + f"\n## Time\n\n`compare --demo`: {timing.describe()}.\n")
+    return code
+
+
+def _bare_loop(steps: int, when: str) -> float:
+    from humanoid_walk_env.bare_loop import machine_speed
+
+    speed = machine_speed(steps, SPEED_REPEATS)
+    print(
+        f"demo: this machine's bare PyBullet loop runs {speed:.0f} control steps/s {when} (humanoid_walk_env."
+        f"bare_loop: position control, v0's body, best of {SPEED_REPEATS} x {steps:,} steps)",
+        flush=True,
+    )
+    return speed
+
+
+def demo_panels(config: Any) -> list[Any]:
+    """The clip's agents, left to right: the teacher (BalancedGait, seed 0's run here), the DAgger student trained
+    here (seed 0), and the shipped DAgger student where one is shipped (the demo's own, on its small budget, may
+    not walk yet).
+
+    :param config: the comparison
+    """
+    from humanoid_walk_cli.compare.shipped import has_shipped
+    from humanoid_walk_cli.compare.side_by_side import Panel
+
+    logs = str(pathlib.Path(config.out) / "logs")
+    budget = config.per_algo.get("dagger", {}).get("control_steps", config.control_steps)
+    panels = [
+        Panel("teacher: BalancedGait", logs, "balanced-gait", 1),
+        Panel(f"DAgger student, trained here\n({budget / 1000:g}k labels), no controller", logs, "dagger", 1),
+    ]
+    if has_shipped(config.pretrained_folder, "dagger", config.envs[0]):
+        shipped = "DAgger student, shipped\n(100k labels), no controller"
+        panels.append(Panel(shipped, config.pretrained_folder, "dagger"))
+    return panels
+
+
+def film_demo(config: Any, seconds: float | None = None) -> pathlib.Path:
+    """Film ``demo_panels`` side by side on the first ground into ``<out>/GIF_NAME`` and print what each showed.
+
+    :param config: the comparison
+    :param seconds: simulated seconds of the clip (None: ``side_by_side.SECONDS``)
+    :return: the GIF's path
+    """
+    from humanoid_walk_cli.compare.side_by_side import SECONDS, film
+
+    path = pathlib.Path(config.out) / GIF_NAME
+    env_id = config.envs[0]
+    seconds = SECONDS if seconds is None else seconds
+    shown = film(demo_panels(config), env_id, path, seed=GIF_SEED, seconds=seconds)
+    print(
+        f"demo: {path}: the first {seconds:g} s from reset seed {GIF_SEED} on {env_id}, greedy, no aid, side by side "
+        f"(the table above has the full 1,000-step episodes):",
+        flush=True,
+    )
+    for panel in shown:
+        print("  " + panel.describe().replace("\n", " "), flush=True)
+    return path
+
+
+def _cpu_seconds() -> float:
+    # The workers are this process's children: the pool has ended (and been waited for) when compare returns.
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
+
+def _load() -> float:
+    try:
+        return os.getloadavg()[0]
+    except (AttributeError, OSError):  # not on every platform
+        return math.nan
