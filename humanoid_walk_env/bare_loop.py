@@ -118,14 +118,16 @@ def _timed_loop(
     return steps / (clock() - t0)
 
 
-def machine_speed(steps: int = 2000, repeats: int = 3) -> float:
+def machine_speed(steps: int = 2000, repeats: int = 3, clock: Callable[[], float] = time.perf_counter) -> float:
     """The yardstick a wall time is scaled by: the best of ``repeats`` runs of the default bare loop (position
-    control on v0's body, one ``stepSimulation`` of 4 sub-steps per control step), in control steps per second
-    of the wall clock. The best, because a shared machine's other jobs only ever slow a run down.
+    control on v0's body, one ``stepSimulation`` of 4 sub-steps per control step), in control steps per second.
+    The best, because a shared machine's other jobs only ever slow a run down.
 
     :param steps: control steps per run, >= 1
     :param repeats: runs, >= 1
+    :param clock: the wall clock, or ``time.process_time`` for a core's own speed (the time spent waiting for a
+        core on a busy machine left out)
     :raises ValueError: ``steps`` or ``repeats`` < 1
     """
     repeats = check_int("repeats", repeats, 1)
-    return max(bare_loop_rate("position", steps) for _ in range(repeats))
+    return max(bare_loop_rate("position", steps, clock=clock) for _ in range(repeats))

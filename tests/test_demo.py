@@ -43,7 +43,8 @@ def test_the_demo_trains_a_student_films_it_beside_its_teacher_and_prints_the_ba
     # The machine's bare-loop speed, the wall time and the time scaled to a bare loop of 650 steps/s, one line each.
     speeds = [float(part.split(" control steps/s")[0]) for part in printed.split("bare PyBullet loop runs ")[1:]]
     assert len(speeds) == 2 and min(speeds) > 0  # at the start and at the end
-    assert "scaled to a bare loop of 650 steps/s" in printed and "## Time" in (out / "results.md").read_text()
+    assert "scaled to a bare loop of 650 steps/s" in printed and "by the CPU clock the bare loop ran" in printed
+    assert "## Time" in (out / "results.md").read_text()
 
 
 def test_the_scaled_time_is_the_wall_time_in_proportion_to_the_bare_loop() -> None:
@@ -56,6 +57,9 @@ def test_the_scaled_time_is_the_wall_time_in_proportion_to_the_bare_loop() -> No
     text = timing.describe()
     assert "goal <= 300 s: met" in text and "1625 control steps/s at the start and 975 at the end" in text
     assert "75% of 2 cores' time" in text
+    # The work, load aside: 150 s of CPU over 2 cores at a core speed of 1300 steps/s is 150 s on the slow machine.
+    timed = DemoTiming(speeds, wall_seconds=100.0, cpu_seconds=150.0, load=(1.0, 2.0), bare_loop_cpu=2 * SLOW_MACHINE)
+    assert timed.work_seconds == 150.0 and "= 150 s (a lower bound" in timed.describe()
     slow = DemoTiming((SLOW_MACHINE,) * 2, wall_seconds=GOAL_SECONDS + 1, cpu_seconds=1.0, load=(math.nan,) * 2)
     assert "missed" in slow.describe()
 

@@ -37,6 +37,8 @@ class DemoTiming:
     :param cpu_seconds: CPU time (user + sys) of the demo's process and its workers
     :param cores: the machine's cores
     :param load: the 1-minute load average at the start and at the end (nan where the platform has none)
+    :param bare_loop_cpu: the bare loop's speed by this process's CPU clock (a core's own speed, the waits for a
+        core on a busy machine left out), measured at the end; nan: not measured
     """
 
     bare_loop: tuple[float, float]
@@ -44,6 +46,7 @@ class DemoTiming:
     cpu_seconds: float
     cores: int = 2
     load: tuple[float, float] = (math.nan, math.nan)
+    bare_loop_cpu: float = math.nan
 
     @property
     def speed(self) -> float:
@@ -55,17 +58,31 @@ class DemoTiming:
         """The wall time on a machine whose bare loop runs ``SLOW_MACHINE`` steps/s: this one's, in proportion."""
         return self.wall_seconds * self.speed / SLOW_MACHINE
 
+    @property
+    def work_seconds(self) -> float:
+        """The CPU time shared out over the cores and scaled by the CPU-clock bare loop: what the wall time would be
+        on a ``SLOW_MACHINE`` with every core free if the demo's work split evenly over them (a lower bound: it
+        does not, quite), whatever the load here."""
+        return self.cpu_seconds / self.cores * self.bare_loop_cpu / SLOW_MACHINE
+
     def describe(self) -> str:
         """The console's and ``results.md``'s line."""
         verdict = "met" if self.scaled_seconds <= GOAL_SECONDS else "missed"
         busy = self.cpu_seconds / (self.cores * self.wall_seconds)
+        work = ""
+        if math.isfinite(self.bare_loop_cpu):
+            work = (
+                f"; by the CPU clock the bare loop ran {self.bare_loop_cpu:.0f} steps/s, so the CPU time over "
+                f"{self.cores} free cores scales to {self.cpu_seconds:.0f} s / {self.cores} x {self.bare_loop_cpu:.0f}"
+                f" / {SLOW_MACHINE:.0f} = {self.work_seconds:.0f} s (a lower bound, whatever the load)"
+            )
         return (
             f"wall time {self.wall_seconds:.0f} s, CPU {self.cpu_seconds:.0f} s (user + sys of all its processes: "
             f"{busy:.0%} of {self.cores} cores' time); this machine's bare PyBullet loop ran {self.bare_loop[0]:.0f} "
             f"control steps/s at the start and {self.bare_loop[1]:.0f} at the end (mean {self.speed:.0f}); scaled to "
             f"a bare loop of {SLOW_MACHINE:.0f} steps/s: {self.wall_seconds:.0f} s x {self.speed:.0f} / "
             f"{SLOW_MACHINE:.0f} = {self.scaled_seconds:.0f} s (goal <= {GOAL_SECONDS:.0f} s: {verdict}); load "
-            f"average {self.load[0]:.1f} at the start, {self.load[1]:.1f} at the end"
+            f"average {self.load[0]:.1f} at the start, {self.load[1]:.1f} at the end{work}"
         )
 
 
@@ -79,6 +96,7 @@ def run_demo(config: Any, clip_seconds: float | None = None, speed_steps: int = 
     :return: the comparison's exit code
     """
     from humanoid_walk_cli.compare.run import compare
+    from humanoid_walk_env.bare_loop import machine_speed
 
     start, cpu_start, load_start = time.perf_counter(), _cpu_seconds(), _load()
     first = _bare_loop(speed_steps, "at the start")
@@ -86,8 +104,9 @@ def run_demo(config: Any, clip_seconds: float | None = None, speed_steps: int = 
     if code == 0:
         film_demo(config, clip_seconds)
     last = _bare_loop(speed_steps, "at the end")
+    core = machine_speed(speed_steps, 2, clock=time.process_time)
     wall, cpu = time.perf_counter() - start, _cpu_seconds() - cpu_start
-    timing = DemoTiming((first, last), wall, cpu, os.cpu_count() or 1, (load_start, _load()))
+    timing = DemoTiming((first, last), wall, cpu, os.cpu_count() or 1, (load_start, _load()), core)
     print(f"demo: {timing.describe()}", flush=True)
     results = pathlib.Path(config.out) / "results.md"
     if code == 0 and results.exists():
