@@ -93,6 +93,7 @@ def main() -> None:
         imitation=args.imitation, dagger_rounds=args.rounds, beta_decay=args.beta_decay, walking_metrics=False,
     )  # fmt: skip
     tag = f"{args.imitation}{'' if args.imitation == 'plain' else f'-{args.rounds}x{args.beta_decay}'}-{args.joints}"
+    tag += "" if args.seed == 0 else f"-seed{args.seed}"
     start = time.time()
     model.learn(args.labels // 10, imitation_fraction=1.0)
     print(f"{tag}: phase 1 {time.time() - start:.0f} s, {len(model.imitation_history)} chunks, last relative "

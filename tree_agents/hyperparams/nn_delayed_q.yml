@@ -11,6 +11,8 @@
 #   lean_thresholds: [-0.1, 0.1]    (the torso's pitch in the Q-state)
 #   net_output: target              (nets give the gait's target at a phase, from the phase alone; the
 #                                    step is a difference of two phases, so the targets cannot drift)
+#   imitation: dagger               (phase 1 on-policy: dagger_rounds rounds, the nets drive with probability
+#                                    1 - beta_decay**i in round i, the teacher labels every state; default plain)
 # The balance aid is on, as for the other agents of the comparison: without it the gait itself falls
 # within about a second, and so does everything that imitates it.
 HumanoidWalk-v0: &humanoid
