@@ -44,7 +44,12 @@ def test_the_demo_trains_a_student_films_it_beside_its_teacher_and_prints_the_ba
     speeds = [float(part.split(" control steps/s")[0]) for part in printed.split("bare PyBullet loop runs ")[1:]]
     assert len(speeds) == 2 and min(speeds) > 0  # at the start and at the end
     assert "scaled to a bare loop of 650 steps/s" in printed and "by the CPU clock the bare loop ran" in printed
-    assert "## Time" in (out / "results.md").read_text()
+    written = (out / "results.md").read_text()
+    assert "## Time" in written and "## The DAgger student's rounds" in written
+    # The student's rounds: 2 of 100 labels each, measured alone, and the one it kept.
+    assert "demo: DAgger round 0: teacher acts 1.00 of the time, 100 labels" in printed
+    assert "demo: DAgger round 1: teacher acts 0.50 of the time, 200 labels" in printed
+    assert "demo: DAgger kept round" in printed
 
 
 def test_the_scaled_time_is_the_wall_time_in_proportion_to_the_bare_loop() -> None:

@@ -101,7 +101,11 @@ def run_demo(config: Any, clip_seconds: float | None = None, speed_steps: int = 
     start, cpu_start, load_start = time.perf_counter(), _cpu_seconds(), _load()
     first = _bare_loop(speed_steps, "at the start")
     code = compare(config)
+    rounds: list[str] = []
     if code == 0:
+        rounds = student_rounds(config)
+        for line in rounds:
+            print(line, flush=True)
         film_demo(config, clip_seconds)
     last = _bare_loop(speed_steps, "at the end")
     core = machine_speed(speed_steps, 2, clock=time.process_time)
@@ -110,8 +114,41 @@ def run_demo(config: Any, clip_seconds: float | None = None, speed_steps: int = 
     print(f"demo: {timing.describe()}", flush=True)
     results = pathlib.Path(config.out) / "results.md"
     if code == 0 and results.exists():
-        results.write_text(results.read_text() + f"\n## Time\n\n`compare --demo`: {timing.describe()}.\n")
+        text = results.read_text()
+        if rounds:
+            items = "\n".join(f"- {line.removeprefix('demo: ')}" for line in rounds)
+            text += f"\n## The DAgger student's rounds\n\n{items}\n"
+        results.write_text(text + f"\n## Time\n\n`compare --demo`: {timing.describe()}.\n")
     return code
+
+
+def student_rounds(config: Any) -> list[str]:
+    """One line per DAgger round of seed 0's student trained here (``DAgger.history``, saved in its zip): the
+    teacher's share, the labels so far, and the student alone on its evaluation seeds; then the round it kept.
+    Empty where no student was trained.
+
+    :param config: the comparison
+    """
+    path = pathlib.Path(config.out) / "logs" / "dagger" / f"{config.envs[0]}_1" / f"{config.envs[0]}.zip"
+    if "dagger" not in config.algos or not path.exists():
+        return []
+    from tree_agents.dagger import DAgger
+
+    student = DAgger.load(str(path), device="cpu")
+    lines, n = [], len(student.eval_seeds)
+    for r in student.history:
+        if "eval_mean_distance" not in r:
+            continue  # no evaluation seeds: nothing measured alone
+        end = f"{r['eval_falls']} of {n} fell, the shortest after {r['eval_min_length']} steps"
+        lines.append(
+            f"demo: DAgger round {r['round']}: teacher acts {r['beta']:.2f} of the time, {r['labels']} labels; the "
+            f"student alone walks {r['eval_mean_distance']:.1f} m per episode ({end if r['eval_falls'] else 'no fall'})"
+        )
+    if lines:
+        seeds = ", ".join(str(s) for s in student.eval_seeds)
+        cut = f", at most {student.eval_max_steps} steps" if student.eval_max_steps else ""
+        lines.append(f"demo: DAgger kept round {student.best_round} (the student alone from reset seeds {seeds}{cut})")
+    return lines
 
 
 def _bare_loop(steps: int, when: str) -> float:

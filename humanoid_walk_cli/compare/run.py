@@ -457,8 +457,10 @@ def write_outputs(config: CompareConfig, summaries: Sequence[RunSummary]) -> lis
         f"({config.control_steps / 60:.0f} s simulated) per run{_fixed_budget_text(config)}, "
         f"{config.interval_seconds:g} s intervals"
     )
-    figure = plot_forward_velocity(curves, out / "forward_velocity.png", subtitle=budget)
-    extra = [] if config.eval_freq <= 0 else [_eval_curve_figure(config, ordered, labels, out, budget)]
+    # Two lines in the figures: one, with per-agent budgets, runs past a figure's width.
+    subtitle = budget.replace(" per run", "\nper run", 1)
+    figure = plot_forward_velocity(curves, out / "forward_velocity.png", subtitle=subtitle)
+    extra = [] if config.eval_freq <= 0 else [_eval_curve_figure(config, ordered, labels, out, subtitle)]
     header = "\n".join(
         [
             f"Command: `{config.command}`" if config.command else "",
