@@ -361,6 +361,7 @@ def _compare(args: argparse.Namespace, argv: Sequence[str]) -> int:
         yaml_entries=_yaml_entries(args.yaml_entry) if args.yaml_entry is not None else dict(base.yaml_entries),
         pretrained=list(args.pretrained) if args.pretrained is not None else list(base.pretrained),
         pretrained_folder=args.pretrained_folder,
+        pretrained_runs=dict(base.pretrained_runs) if args.pretrained is None else {},  # --pretrained: the latest
         fixed_control_steps=base.fixed_control_steps if args.n_timesteps is None else None,
         eval_freq=args.eval_freq if args.eval_freq is not None else base.eval_freq,
         per_algo=_per_algo(algos, base.per_algo, args),

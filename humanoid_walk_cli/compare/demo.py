@@ -165,8 +165,8 @@ def _bare_loop(steps: int, when: str) -> float:
 
 def demo_panels(config: Any) -> list[Any]:
     """The clip's agents, left to right: the teacher (BalancedGait, seed 0's run here), the DAgger student trained
-    here (seed 0), and the shipped DAgger student where one is shipped (the demo's own, on its small budget, may
-    not walk yet).
+    here (seed 0), and the shipped DAgger student (``pretrained_runs``' run, else the latest) where one is shipped
+    (the demo's own, on its small budget, may not walk yet).
 
     :param config: the comparison
     """
@@ -179,9 +179,10 @@ def demo_panels(config: Any) -> list[Any]:
         Panel("teacher: BalancedGait", logs, "balanced-gait", 1),
         Panel(f"DAgger student, trained here\n({budget / 1000:g}k labels), no controller", logs, "dagger", 1),
     ]
-    if has_shipped(config.pretrained_folder, "dagger", config.envs[0]):
-        shipped = "DAgger student, shipped\n(100k labels), no controller"
-        panels.append(Panel(shipped, config.pretrained_folder, "dagger"))
+    run = config.pretrained_runs.get("dagger", 0)
+    if has_shipped(config.pretrained_folder, "dagger", config.envs[0], run):
+        shipped = f"DAgger student, shipped\n({f'run {run}' if run else 'the latest'}), no controller"
+        panels.append(Panel(shipped, config.pretrained_folder, "dagger", run))
     return panels
 
 

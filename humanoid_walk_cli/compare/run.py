@@ -50,6 +50,7 @@ class CompareConfig:
     :param pretrained: algos whose shipped walker (``<pretrained_folder>/<algo>/<env>_<n>/``, the latest) is
         played beside the trained agents on every ground that has one, from the fixed policies' seeds
     :param pretrained_folder: the folder of shipped walkers
+    :param pretrained_runs: algo -> the run number ``n`` of its shipped walker to play instead of the latest
     :param eval_freq: the learners' greedy evaluation every this many agent steps while they train (their curve
         drawn in ``eval_curve.png`` beside the fixed policies' and the shipped walkers' evaluations); 0: none
     :param fixed_control_steps: the fixed policies' budget (they learn nothing: a shorter run shows their level);
@@ -75,6 +76,7 @@ class CompareConfig:
     yaml_entries: dict[str, str] = field(default_factory=dict)
     pretrained: Sequence[str] = ()
     pretrained_folder: str = "pretrained"
+    pretrained_runs: dict[str, int] = field(default_factory=dict)
     fixed_control_steps: int | None = None
     eval_freq: int = 0
     per_algo: dict[str, dict[str, Any]] = field(default_factory=dict)
@@ -108,6 +110,8 @@ DEMO = {
     "algos": ("balanced-gait", "dagger", "ppo"),
     "yaml_entries": {"ppo": "{env}-residual"},
     "pretrained": ("dagger", "ppo"),
+    # BalancedGait's own student beside it (run 2 is the residual walker's student), and the latest residual PPO.
+    "pretrained_runs": {"dagger": 1},
     "seeds": 1,
     "fixed_seeds": 2,  # BalancedGait and the shipped walkers on the same 2 reset seeds
     "control_steps": 12_000,
@@ -200,14 +204,15 @@ def shipped_plays(config: CompareConfig) -> list[Any]:
     for algo in config.pretrained:
         if not get_algo(algo).learner:
             raise UsageError(f"--pretrained: {algo} is a fixed policy; nothing of it is shipped")
-        envs = [e for e in config.envs if has_shipped(config.pretrained_folder, algo, e)]
+        run = config.pretrained_runs.get(algo, 0)
+        envs = [e for e in config.envs if has_shipped(config.pretrained_folder, algo, e, run)]
         if not envs:
-            raise UsageError(
-                f"--pretrained: no shipped {algo} for {list(config.envs)} under {config.pretrained_folder}/{algo}"
-            )
+            which = f"run {run} of " if run else ""
+            where = f"{config.pretrained_folder}/{algo}"
+            raise UsageError(f"--pretrained: no shipped {which}{algo} for {list(config.envs)} under {where}")
         seeds = config.fixed_seeds if config.fixed_seeds is not None else config.seeds
         plays += [
-            ShippedPlay(algo, e, config.pretrained_folder, s, config.eval_steps, config.interval_seconds)
+            ShippedPlay(algo, e, config.pretrained_folder, s, config.eval_steps, config.interval_seconds, run)
             for e in envs
             for s in range(seeds)
         ]
@@ -439,7 +444,9 @@ def write_outputs(config: CompareConfig, summaries: Sequence[RunSummary]) -> lis
     out = pathlib.Path(config.out)
     labels = {name: spec.label for name, spec in ALGOS.items()}
     for algo in config.pretrained:
-        labels[f"{algo}{SHIPPED_SUFFIX}"] = f"{ALGOS[algo].label}, shipped ({config.pretrained_folder}/{algo})"
+        run = config.pretrained_runs.get(algo, 0)
+        where = f"{config.pretrained_folder}/{algo}" + (f"/<env>_{run}" if run else "")
+        labels[f"{algo}{SHIPPED_SUFFIX}"] = f"{ALGOS[algo].label}, shipped ({where})"
     for algo, template in config.yaml_entries.items():
         labels[algo] = f"{ALGOS[algo].label} (YAML entry {template.replace('{env}', '<env>')})"
     keys = [*config.algos, *(f"{a}{SHIPPED_SUFFIX}" for a in config.pretrained)]

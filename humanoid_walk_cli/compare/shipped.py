@@ -51,14 +51,17 @@ class ShippedPlay:
         return find_run(self.folder, self.algo, self.env_id, self.exp_id)
 
 
-def has_shipped(folder: str, algo: str, env_id: str) -> bool:
-    """Whether ``<folder>/<algo>/<env>_<n>/`` exists for some ``n``.
+def has_shipped(folder: str, algo: str, env_id: str, exp_id: int = 0) -> bool:
+    """Whether ``<folder>/<algo>/<env>_<exp_id>/`` exists, or with ``exp_id`` 0 ``<env>_<n>`` for some ``n``.
 
     :param folder: the folder of shipped runs
     :param algo: the algo name
     :param env_id: the env id
+    :param exp_id: the run number, 0 for any
     """
     algo_dir = pathlib.Path(folder) / algo
+    if exp_id:
+        return (algo_dir / f"{env_id}_{exp_id}").is_dir()
     return any(p.is_dir() and p.name.rpartition("_")[2].isdigit() for p in algo_dir.glob(f"{env_id}_*"))
 
 
