@@ -18,9 +18,10 @@ from typing import Any
 #: The bare-loop speed (control steps per second) of the slowest machine the demo is sized for, and its goal there.
 SLOW_MACHINE = 650.0
 GOAL_SECONDS = 300.0
-#: The bare loop's measurement: the best of this many runs of this many control steps (about 5 s at 1,300 steps/s).
+#: The bare loop's measurement: the best of this many runs of this many control steps (about 2.5 s at 1,300 steps/s;
+#: each of the three measurements costs the demo that much wall time, more on a busy machine).
 SPEED_REPEATS = 3
-SPEED_STEPS = 2000
+SPEED_STEPS = 1000
 #: The clip's file in the output folder.
 GIF_NAME = "dagger_walk.gif"
 #: The reset seed of the clip: the evaluation seed of seed 0's runs (``train``'s evaluation resets from seed + 10000).
