@@ -1,9 +1,11 @@
 """``compare --demo`` (``make demo``): the comparison of the ``DEMO`` preset, timed against this machine's bare
 PyBullet loop, then the clip of the DAgger student walking alone beside its teacher.
 
-A wall time means little without the machine's speed, so the demo times the bare loop first
+A wall time means little without the machine's speed, so the demo times the bare loop at its start and at its end
 (``humanoid_walk_env.bare_loop.machine_speed``) and prints both, with the wall time scaled to a machine whose bare
-loop runs ``SLOW_MACHINE`` control steps per second: the demo is sized to stay within ``GOAL_SECONDS`` there.
+loop runs ``SLOW_MACHINE`` control steps per second: the demo is sized to stay within ``GOAL_SECONDS`` there. On a
+shared machine it also gives the CPU time scaled by the bare loop's CPU-clock speed, a figure the load leaves
+alone.
 """
 
 from __future__ import annotations
@@ -89,7 +91,7 @@ class DemoTiming:
 
 def run_demo(config: Any, clip_seconds: float | None = None, speed_steps: int = SPEED_STEPS) -> int:
     """Time the bare loop, run the comparison, film the clip, time the bare loop again, and print (and add to
-    ``results.md``) the timing.
+    ``results.md``) the timing. A comparison that was interrupted or had a run fail ends there.
 
     :param config: the comparison (``CompareConfig`` of the ``DEMO`` preset, or a smaller one in tests)
     :param clip_seconds: simulated seconds of the clip (None: ``side_by_side.SECONDS``)
@@ -102,19 +104,19 @@ def run_demo(config: Any, clip_seconds: float | None = None, speed_steps: int = 
     start, cpu_start, load_start = time.perf_counter(), _cpu_seconds(), _load()
     first = _bare_loop(speed_steps, "at the start")
     code = compare(config)
-    rounds: list[str] = []
-    if code == 0:
-        rounds = student_rounds(config)
-        for line in rounds:
-            print(line, flush=True)
-        film_demo(config, clip_seconds)
+    if code != 0:
+        return code  # interrupted (Ctrl-C) or a run failed: no clip, and no more waiting for the timing
+    rounds = student_rounds(config)
+    for line in rounds:
+        print(line, flush=True)
+    film_demo(config, clip_seconds)
     last = _bare_loop(speed_steps, "at the end")
     core = machine_speed(speed_steps, 2, clock=time.process_time)
     wall, cpu = time.perf_counter() - start, _cpu_seconds() - cpu_start
     timing = DemoTiming((first, last), wall, cpu, os.cpu_count() or 1, (load_start, _load()), core)
     print(f"demo: {timing.describe()}", flush=True)
     results = pathlib.Path(config.out) / "results.md"
-    if code == 0 and results.exists():
+    if results.exists():
         text = results.read_text()
         if rounds:
             items = "\n".join(f"- {line.removeprefix('demo: ')}" for line in rounds)
