@@ -503,8 +503,7 @@ def evaluate(
     if assist_kp is not None:
         venv.env_method("set_assist", assist_kp, assist_kp / 10.0)
     if run.spec.learner:
-        # A learner may equip its env with what it learned (NNDelayedQ installs its nets as the
-        # wrapper's controller): without this the fresh env would run the teacher instead.
+        # SB3's way to point a learner at the fresh env (none writes into it).
         agent.set_env(venv)
     try:
         metrics = run_policy(agent, venv, run.config.eval_steps, None, run.config.interval_seconds, True, seed)

@@ -27,8 +27,8 @@ from humanoid_walk_cli.tune.spaces import search_space
 from humanoid_walk_sb3 import run_policy
 
 #: Sampled keys that are arguments of the env wrapper rather than of the algorithm, per algo:
-#: NNDelayedQ takes its scale set from the ScaledControllerActions wrapper it runs in.
-WRAPPER_KEYS: dict[str, tuple[str, ...]] = {}  # NNDelayedQ takes its scales as its own argument
+#: (none now: NNDelayedQ takes its scale set as its own argument).
+WRAPPER_KEYS: dict[str, tuple[str, ...]] = {}
 #: The user attributes a finished trial carries.
 HYPERPARAMS_ATTR = "hyperparams"
 WRAPPER_ATTR = "env_wrapper"
@@ -149,9 +149,8 @@ def with_wrapper_kwargs(env_wrapper: Any, kwargs: dict[str, Any]) -> list[Any]:
 def greedy_velocity(run: PreparedRun, model: Any, eval_steps: int, seed: int) -> float:
     """Forward velocity (m/s) of a greedy run on a fresh env, in the middle of training.
 
-    The model is pointed at the fresh env while it runs (NNDelayedQ then installs its nets as that
-    env's controller, as ``train.evaluate`` does after training) and back at its training env after,
-    without a reset (``force_reset=False``), so that training goes on where it was.
+    The model is pointed at the fresh env while it runs (as ``train.evaluate`` does after training) and back at
+    its training env after, without a reset (``force_reset=False``), so that training goes on where it was.
 
     :param run: the trial's run
     :param model: the agent being trained
