@@ -7,6 +7,10 @@ left/right duty factors, and the student's share of the teacher's distance.
 
     python examples/evaluate_dagger.py runs/bg/best.zip --teacher balanced-gait
     python examples/evaluate_dagger.py runs/res/best.zip --teacher pretrained/ppo/HumanoidWalk-v1_2
+
+``--residual R.zip --over S.zip --scale 0.15`` adds a residual PPO that ``examples/finetune_student.py
+--residual-scale`` trained over a frozen student: ``clip(student + scale * clip(residual, -1, 1), -1, 1)``, two
+nets and no controller.
 """
 
 from __future__ import annotations
@@ -23,6 +27,23 @@ import humanoid_walk_env  # noqa: F401  (registers the ids)
 from baselines import BalancedGait
 from humanoid_walk_env.metrics import WalkingMetrics
 from humanoid_walk_env.seeds import held_out_seeds
+
+
+class StudentPlusResidual:
+    """A frozen student plus a residual PPO over it, as ``ResidualActions`` combined them in training.
+
+    :param student: the student (``predict``)
+    :param residual: the residual PPO (``predict`` on the same observation)
+    :param scale: the residual's reach, in the env's normalised action units
+    """
+
+    def __init__(self, student: Any, residual: Any, scale: float) -> None:
+        self.student, self.residual, self.scale = student, residual, float(scale)
+
+    def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None, deterministic: bool = True):
+        base = self.student.predict(obs, deterministic=True)[0]
+        correction = np.clip(self.residual.predict(obs, deterministic=True)[0], -1.0, 1.0)
+        return np.clip(base + self.scale * correction, -1.0, 1.0), state
 
 
 def play(act: Any, env: gym.Env, seed: int, stateful: bool) -> Any:
@@ -76,6 +97,9 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=held_out_seeds(10))
     parser.add_argument("--env", default="HumanoidWalk-v1")
     parser.add_argument("--json", help="write the figures here too")
+    parser.add_argument("--residual", nargs="*", default=[], help="residual PPO zips trained over --over")
+    parser.add_argument("--over", help="the frozen student the --residual zips were trained over")
+    parser.add_argument("--scale", type=float, default=0.15, help="the residuals' scale")
     args = parser.parse_args()
     from stable_baselines3 import PPO
 
@@ -96,6 +120,13 @@ def main() -> None:
         figures = summary([play(model, env, s, False) for s in args.seeds], dt)
         figures["share_of_teacher"] = figures["mean_distance"] / out["teacher"]["mean_distance"]
         out[path] = figures
+    if args.residual and not args.over:
+        raise ValueError("--over: the student the --residual zips were trained over is needed")
+    for path in args.residual:
+        agent = StudentPlusResidual(DAgger.load(args.over, device="cpu"), PPO.load(path, device="cpu"), args.scale)
+        figures = summary([play(agent, env, s, False) for s in args.seeds], dt)
+        figures["share_of_teacher"] = figures["mean_distance"] / out["teacher"]["mean_distance"]
+        out[f"{path} over {args.over}"] = figures
     out["wall_s"] = time.perf_counter() - start
     text = json.dumps(out, indent=1)
     print(text)

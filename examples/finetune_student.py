@@ -10,7 +10,8 @@ regulariser against forgetting the student buys. One run per call; its greedy ev
   the units of PPO's log-probability loss and with no pull on the exploration noise), on the rollout's states;
   ``C_t`` falls linearly from C to 0 over N control steps. Skipped while the actor is frozen (warm-up).
 - ``--residual-scale R``: instead of fine-tuning the student, a fresh PPO learns a residual over the frozen
-  student (``ResidualActions`` with the student as its controller), as the residual walker does over BalancedGait.
+  student (``tree_agents.dagger.wrap_student_residual``: ``ResidualActions`` with the student as its
+  controller), as the residual walker does over BalancedGait.
 - ``--train-env``: ``HumanoidWalk-v1`` (with ``BalancedGait.env_kwargs()``, the student's env) or
   ``HumanoidWalkPerturbed-v2`` (v2 registers the same body, servos and no aid; each episode draws a friction, a
   slope, maybe ice, and two pushes). The evaluation is always nominal ``HumanoidWalk-v1``.
@@ -40,8 +41,8 @@ from stable_baselines3.common.env_util import make_vec_env
 import humanoid_walk_env  # noqa: F401  (registers the ids)
 from baselines import BalancedGait
 from humanoid_walk_env.seeds import refuse_held_out
-from humanoid_walk_env.wrappers import ResidualActions, WalkingReward
-from tree_agents.dagger import DAgger, evaluate_student, ppo_from_student
+from humanoid_walk_env.wrappers import WalkingReward
+from tree_agents.dagger import DAgger, evaluate_student, ppo_from_student, wrap_student_residual
 from tree_agents.dagger.policies import mean_action
 
 #: The envs fine-tuning may train in; both give the student's observation and action spaces.
@@ -83,16 +84,6 @@ class ImitationPPO(PPO):
                 self.policy.optimizer.step()
                 losses.append(float(error.detach().mean()))
         self.logger.record("train/imitation_mse", float(np.mean(losses)))
-
-
-class StudentController:
-    """A frozen student as a controller for ``ResidualActions`` (``predict`` with a state it ignores)."""
-
-    def __init__(self, student: DAgger) -> None:
-        self.student = student
-
-    def predict(self, obs: np.ndarray, state: Any = None, episode_start: Any = None, deterministic: bool = True):
-        return self.student.predict(obs, deterministic=True)[0], state
 
 
 class Curve(BaseCallback):
@@ -183,12 +174,9 @@ def main() -> None:
     reward = {"target_speed": args.target_speed, "fall_penalty": args.fall_penalty}
     ppo_kwargs = {"n_steps": 1024, "batch_size": 256, "n_epochs": 5, "seed": args.seed, "device": "cpu"}
     if args.residual_scale > 0:
-        controller = StudentController(student)
-
-        def wrap(env: gym.Env) -> gym.Env:
-            return WalkingReward(ResidualActions(env, controller, args.residual_scale, append_phase=False), **reward)
-
-        venv = make_vec_env(env_id, args.n_envs, args.seed, env_kwargs=env_kwargs, wrapper_class=wrap)
+        residual = {"student": student, "scale": args.residual_scale, "reward": reward}
+        venv = make_vec_env(env_id, args.n_envs, args.seed, env_kwargs=env_kwargs,
+                            wrapper_class=wrap_student_residual, wrapper_kwargs=residual)  # fmt: skip
         model = PPO("MlpPolicy", venv, learning_rate=args.learning_rate,
                     policy_kwargs={"net_arch": [64, 64], "log_std_init": -1.0}, **ppo_kwargs)  # fmt: skip
         model.policy.action_net.weight.data.mul_(0.01)  # the residual starts near 0: the student's walk

@@ -262,3 +262,31 @@ def test_a_shipped_student_walks_through_enjoy_with_no_controller(monkeypatch, e
     (episode,) = watch(str(ROOT / "pretrained"), "dagger", "HumanoidWalk-v1", episodes=1, seed=0, exp_id=exp_id)
     assert built == []
     assert not episode.fell and episode.length == 1000 and episode.distance >= 15.0, episode
+
+
+def test_a_residual_over_the_frozen_student_starts_from_its_walk():
+    """``wrap_student_residual`` (what ``examples/finetune_student.py --residual-scale`` trains in): with a zero
+    residual the body moves exactly as the student alone moves it; a residual of 1 moves each joint target by
+    ``scale``; bad arguments are refused by name."""
+    from tree_agents.dagger import wrap_student_residual
+
+    path = "pretrained/dagger/HumanoidWalk-v1_1/HumanoidWalk-v1.zip"  # relative: found from the project's root
+    alone = gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs())
+    wrapped = wrap_student_residual(gym.make("HumanoidWalk-v1", **BalancedGait.env_kwargs()), path, 0.15, False)
+    student = DAgger.load(str(ROOT / path), device="cpu")
+    obs_a, _ = alone.reset(seed=13)
+    obs_b, _ = wrapped.reset(seed=13)
+    np.testing.assert_array_equal(obs_a, obs_b)  # the residual reads the student's observation, nothing appended
+    for _ in range(120):
+        obs_a, _, _, _, info_a = alone.step(student.predict(obs_a, deterministic=True)[0])
+        obs_b, _, _, _, info_b = wrapped.step(np.zeros(wrapped.action_space.shape, dtype=np.float32))
+    assert info_a["x_position"] == info_b["x_position"] and info_a["x_position"] > 0.5
+    _, _, _, _, info = wrapped.step(np.ones(wrapped.action_space.shape, dtype=np.float32))
+    np.testing.assert_allclose(info["residual"], 1.0)
+    assert 0.0 < info["residual_magnitude"] <= 0.15 + 1e-6
+    with pytest.raises(ValueError, match="student"):
+        wrap_student_residual(alone, "no/such/student.zip")
+    with pytest.raises(ValueError, match="student"):
+        wrap_student_residual(alone, object())
+    with pytest.raises(ValueError, match="reward"):
+        wrap_student_residual(alone, student, reward=True)
