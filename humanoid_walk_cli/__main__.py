@@ -292,10 +292,15 @@ def _train(args: argparse.Namespace) -> int:
     )
     if summary.evaluation:
         e = summary.evaluation
+        # An evaluation shorter than an episode ends none: say so rather than print nan.
+        if math.isnan(e["mean_distance"]):
+            episodes = "no episode ended within --eval-steps"
+        else:
+            before = e.get("mean_distance_before_fall", math.nan)
+            episodes = f"{e['mean_distance']:.1f} m per episode ({before:.1f} m before the fall)"
         print(
             f"train: evaluation ({aid_words(e.get('assist_kp', math.nan))}) {e['forward_velocity']:.2f} m/s, "
-            f"{e['mean_distance']:.1f} m per episode ({e.get('mean_distance_before_fall', math.nan):.1f} m before "
-            f"the fall), {e['falls_per_min']:.1f} falls/min"
+            f"{episodes}, {e['falls_per_min']:.1f} falls/min"
         )
     print(f"train: saved {summary.model_path or run.run_dir}")
     return 0

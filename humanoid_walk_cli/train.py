@@ -227,7 +227,8 @@ def planned_control_steps(run: PreparedRun) -> int:
 
     :param run: the prepared run
     """
-    interval = _wrapper_interval(run.settings.env_wrapper)
+    # An agent that holds each decision itself (NNDelayedQ on the plain env) counts its budget in decisions too.
+    interval = _wrapper_interval(run.settings.env_wrapper) * int(run.settings.algo_kwargs.get("decision_interval", 1))
     ladder = len(run.config.ladder_levels or ()) * 1000  # at most: a full episode per level and env
     rollout = _rollout_steps(run)
     trained = math.ceil(_budget(run, interval) / rollout) * rollout

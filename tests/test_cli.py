@@ -134,6 +134,23 @@ def test_train_then_enjoy_a_saved_model(tmp_path: pathlib.Path) -> None:
     assert "| joint | phase | tree" in enjoyed.stdout  # the figure's peaks beside the adult reference
 
 
+def test_an_agent_holding_its_decisions_counts_them_in_control_steps(tmp_path: pathlib.Path) -> None:
+    """NNDelayedQ on v1 holds each decision for 10 control steps on the plain env: the progress bar's total and
+    the console lines count control steps, and an evaluation shorter than an episode says so instead of nan."""
+    from humanoid_walk_cli.train import TrainConfig, planned_control_steps, prepare
+
+    run = prepare(TrainConfig(algo="nn-delayed-q", env_id="HumanoidWalk-v1", n_timesteps=100, eval_steps=100))
+    assert planned_control_steps(run) == 100 * 10 + 100
+    trained = run_cli(
+        "train", "--algo", "nn-delayed-q", "--env", "HumanoidWalk-v1", "-n", "100", "--eval-steps", "100",
+        "-f", "logs", cwd=tmp_path,
+    )  # fmt: skip
+    assert trained.returncode == 0, trained.stderr[-3000:]
+    assert "train: 1000 control steps" in trained.stdout
+    assert "no episode ended within --eval-steps" in trained.stdout and "nan" not in trained.stdout
+    assert "1100/1100" in trained.stderr  # the bar ends at its total, not past it
+
+
 @pytest.mark.parametrize("algo", ["hand-coded", "tree-q"])
 def test_train_on_two_subprocess_envs(tmp_path: pathlib.Path, algo: str) -> None:
     result = run_cli(
