@@ -345,15 +345,15 @@ def test_demo_preset_is_the_unaided_v1_headline() -> None:
     assert {(r.config.algo, r.config.eval_freq) for r in runs_of(config)} == {
         ("ppo", 6000), ("dagger", 0), ("balanced-gait", 0)
     }  # fmt: skip
-    # BalancedGait's shipped DAgger student (run 1, not the residual walker's) and the latest residual PPO are
-    # played on BalancedGait's seeds.
+    # BalancedGait's shipped DAgger student at the full budget (run 3, not the residual walker's run 2) and the
+    # latest residual PPO are played on BalancedGait's seeds.
     assert [(p.algo, p.env_id, p.seed, p.exp_id) for p in shipped_plays(config)] == [
-        ("dagger", "HumanoidWalk-v1", 0, 1), ("dagger", "HumanoidWalk-v1", 1, 1),
+        ("dagger", "HumanoidWalk-v1", 0, 3), ("dagger", "HumanoidWalk-v1", 1, 3),
         ("ppo", "HumanoidWalk-v1", 0, 0), ("ppo", "HumanoidWalk-v1", 1, 0),
     ]  # fmt: skip
     shipped_config = shipped_plays(config)[0].run_dir() / "HumanoidWalk-v1" / "config.yml"
     assert "teacher: balanced-gait" in shipped_config.read_text()
     # The clip: the teacher, the student trained here, the same shipped student.
     assert [(p.algo, p.folder.endswith("logs"), p.exp_id) for p in demo_panels(config)] == [
-        ("balanced-gait", True, 1), ("dagger", True, 1), ("dagger", False, 1)
+        ("balanced-gait", True, 1), ("dagger", True, 1), ("dagger", False, 3)
     ]  # fmt: skip

@@ -100,7 +100,7 @@ QUICK = {
 #: of it trained here (dagger.yml's HumanoidWalk-v1 with a small budget: 3 rounds of 3,000 labels, its best round
 #: chosen on one episode of at most 10 s), which walks with no controller at run time; a short residual-PPO
 #: training over BalancedGait (ppo.yml's HumanoidWalk-v1-residual: its learning curve); and the shipped DAgger
-#: student (pretrained/dagger/HumanoidWalk-v1_1, 100k labels) and residual-PPO walker (pretrained/ppo, trained for
+#: student (pretrained/dagger/HumanoidWalk-v1_3, 160k labels) and residual-PPO walker (pretrained/ppo, trained for
 #: longer) played beside BalancedGait on the same reset seeds. Then the clip (``compare.demo.GIF_NAME``): the
 #: teacher, the student trained here and the shipped student side by side. One seed of each learner, so that the
 #: two fit the two cores side by side. Left out: the slippery ground, the other learners, the aided v0 comparison
@@ -110,8 +110,9 @@ DEMO = {
     "algos": ("balanced-gait", "dagger", "ppo"),
     "yaml_entries": {"ppo": "{env}-residual"},
     "pretrained": ("dagger", "ppo"),
-    # BalancedGait's own student beside it (run 2 is the residual walker's student), and the latest residual PPO.
-    "pretrained_runs": {"dagger": 1},
+    # BalancedGait's own student at the full budget beside it (run 2 is the residual walker's student, run 1 the
+    # first, 100k-label student), and the latest residual PPO.
+    "pretrained_runs": {"dagger": 3},
     "seeds": 1,
     "fixed_seeds": 2,  # BalancedGait and the shipped walkers on the same 2 reset seeds
     "control_steps": 12_000,
