@@ -149,8 +149,17 @@ class FootContactCounter:
         """
         steps = self.sample_steps
         self.step += steps
+        # _pressing's loop, inlined: this runs after every physics step.
+        left = right = False
+        left_link, right_link = self.left_link, self.right_link
+        for point in self._get_contacts():
+            if point[9] > 0.0:  # a near-contact with zero force does not touch
+                if point[3] == left_link:
+                    left = True
+                elif point[3] == right_link:
+                    right = True
         #: (left, right) pressing after the last physics step: the env's state reads it instead of asking again.
-        left, right = self.pressing = self._pressing()
+        self.pressing = (left, right)
         if left:
             self._left_steps += steps
             if right:

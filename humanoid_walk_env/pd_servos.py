@@ -132,6 +132,7 @@ class PDServos:
         self.kp = np.asarray(kp, dtype=np.float64)
         self.kd = np.asarray(kd, dtype=np.float64)
         self.torque_limits = np.asarray(torque_limits, dtype=np.float64)
+        self._negative_limits = -self.torque_limits  # the offsets' lower bound, built once
         self.dt = float(physics_dt)
         n = len(joint_ids)
         ids = list(joint_ids)
@@ -162,6 +163,8 @@ class PDServos:
         #: The servos' torque bound of the last physics step plus the offsets (N*m): what the motors could
         #: apply; the env reports the motors' actual torque.
         self.offsets = self._offsets
+        #: ``offsets`` as plain floats (the physics-rate power hook's hot path reads these).
+        self.offset_floats: list[float] = self._offsets.tolist()
         #: The joint states after the last physics step when a hook has read them already (the physics-rate
         #: power hook): the next ``apply`` takes them instead of asking again, once. None: ask.
         self.next_states: tuple | None = None
@@ -175,12 +178,13 @@ class PDServos:
         self._targets = targets
         self._target_list = targets.tolist()
         lim = self.torque_limits
-        self._offsets = np.minimum(np.maximum(offsets, -lim), lim)
+        self._offsets = np.minimum(np.maximum(offsets, self._negative_limits), lim)
         self.offsets = self._offsets
+        self.offset_floats = self._offsets.tolist()
         # The offset comes first: the servo has what is left of the limit.
         self._servo_limits = lim - np.abs(self._offsets)
         self._limit_list = self._servo_limits.tolist()
-        self._offset_list = self._offsets.tolist() if self._offsets.any() else None
+        self._offset_list = self.offset_floats if self._offsets.any() else None
 
     def apply(self) -> None:
         """Send the motor command for the coming physics step (a ``before_substep`` hook)."""
@@ -192,10 +196,15 @@ class PDServos:
         if states is None:
             states = self._get_joints()
         self.next_states = None
+        # ``limit if limit < f else f`` is ``min(f, limit)`` (the same float, NaN included) without a call per joint.
         force = [
-            min(abs(kp * (target - joint[0]) - kd * joint[1]), limit)
-            for kp, kd, target, limit, joint in zip(
-                self._kp_list, self._kd_list, self._target_list, self._limit_list, states
+            limit if limit < f else f
+            for f, limit in zip(
+                [
+                    abs(kp * (target - joint[0]) - kd * joint[1])
+                    for kp, kd, target, joint in zip(self._kp_list, self._kd_list, self._target_list, states)
+                ],
+                self._limit_list,
             )
         ]
         if self._springs:
@@ -224,5 +233,6 @@ class PDServos:
             positionGains=self._position_gains,
             velocityGains=self._velocity_gains,
         )
-        self._torques(forces=torques.tolist())
+        self.offset_floats = torques.tolist()
+        self._torques(forces=self.offset_floats)
         self.offsets = torques  # the env adds these to the motors' reported torques

@@ -19,14 +19,13 @@ add a hook.
 from __future__ import annotations
 
 import functools
-from types import SimpleNamespace
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
 import pybullet
 
 from humanoid_walk_env.actuators import Actuator
 from humanoid_walk_env.balance_assist import BalanceAssist
+from humanoid_walk_env.float_sums import numpy_sum
 from humanoid_walk_env.foot_contacts import FootContactCounter
 from humanoid_walk_env.sim import Simulation
 
@@ -106,7 +105,7 @@ class PowerHook(SubstepHook):
     """
 
     def __init__(self, actuator: Actuator, client, body_id: int, joint_ids) -> None:
-        self._applied = actuator.applied_torques
+        self._powers = actuator.joint_powers  # |tau * omega| per joint, plain floats
         cid = client._client
         self._read = functools.partial(pybullet.getJointStates, body_id, list(joint_ids), physicsClientId=cid)
         self._sum = 0.0
@@ -128,9 +127,8 @@ class PowerHook(SubstepHook):
         self.last_states = states = self._read()
         if self._servos is not None:
             self._servos.next_states = states
-        # (joint state: angle, velocity, reaction forces, motor torque)
-        tau = self._applied(SimpleNamespace(joint_torques=np.array([s[3] for s in states])))
-        self._sum += float(np.abs(tau * np.array([s[1] for s in states])).sum())
+        # numpy's order of additions, so the sum is the one the arrays gave (bit for bit), in a third of the time
+        self._sum += numpy_sum(self._powers(states))
         self._steps += 1
 
     def pop_mean(self) -> float:

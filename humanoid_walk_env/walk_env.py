@@ -59,6 +59,8 @@ _TAIL_NAMES = ("left_foot_contact", "right_foot_contact", "head_forward", "head_
 JOINT_VELOCITY_SCALE = 0.1
 # A torso faster than this (m/s) means the solver blew up: no humanoid runs or falls this fast.
 _MAX_SPEED = 50.0
+#: ``ndarray.sum``'s own reduction, called directly on the hot path (the same float, one Python frame less).
+_add_reduce = np.add.reduce
 
 
 class HumanoidWalkEnv(gym.Env):
@@ -632,7 +634,8 @@ class HumanoidWalkEnv(gym.Env):
             raise ValueError(f"action must have shape {self._action_shape}, got {a.shape}")
         # One reduction on the hot path; the full check only when the sum is not finite (NaN, inf,
         # or an overflow of huge but finite values, which are clipped like any other).
-        if not math.isfinite(a.sum()) and not np.isfinite(a).all():
+        # (np.add.reduce is what ndarray.sum calls, less its Python wrapper.)
+        if not math.isfinite(_add_reduce(a)) and not np.isfinite(a).all():
             raise ValueError(f"action must be finite, got {a.tolist()}")
         # The ufuncs directly, in place: np.clip's argument handling costs more than the clipping here.
         np.maximum(a, -1.0, out=a)
@@ -718,7 +721,7 @@ def _arena_of(value: Arena | str | Mapping[str, Any] | None, flat: Mapping[str, 
 def _finite_state(s: BodyState, obs: np.ndarray) -> bool:
     """True unless the solver blew up. The observation holds every read value but x and y."""
     # A sum is finite only if every term is (and float32 overflow shows up here as inf too).
-    if not (math.isfinite(float(obs.sum())) and math.isfinite(s.position[0] + s.position[1])):
+    if not (math.isfinite(float(_add_reduce(obs))) and math.isfinite(s.position[0] + s.position[1])):
         return False
     vx, vy, vz = s.linear_velocity
     return abs(vx) < _MAX_SPEED and abs(vy) < _MAX_SPEED and abs(vz) < _MAX_SPEED

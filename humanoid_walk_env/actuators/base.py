@@ -53,3 +53,13 @@ class Actuator:
         :param state: the state read after the step
         """
         return state.joint_torques
+
+    def joint_powers(self, joint_states: Sequence[tuple]) -> list[float]:
+        """``|tau * omega|`` per joint (W) from a raw ``getJointStates`` reading, as plain floats: the same
+        numbers as ``abs(applied_torques(state) * state.joint_velocities)`` (the physics-rate power hook's path,
+        where small numpy arrays cost more than the arithmetic).
+
+        :param joint_states: ``getJointStates`` of the actuated joints: (angle, velocity, reaction forces,
+            motor torque) each
+        """
+        return [abs(s[3] * s[1]) for s in joint_states]

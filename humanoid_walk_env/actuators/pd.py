@@ -56,3 +56,6 @@ class PDActuator(Actuator):
 
     def applied_torques(self, state: BodyState) -> np.ndarray:
         return state.joint_torques + self.servos.offsets  # the motors' of the last physics step, plus the offsets
+
+    def joint_powers(self, joint_states) -> list[float]:
+        return [abs((s[3] + o) * s[1]) for s, o in zip(joint_states, self.servos.offset_floats)]

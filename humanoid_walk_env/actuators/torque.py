@@ -27,22 +27,26 @@ class TorqueActuator(Actuator):
         self._send_at_command = bool(send_at_command)
         self._limits = body.torque_limits
         self._torques: list[float] = []  # the command as a list, converted once per control step
-        self._send = body.set_torques
+        self._send = body._torque_array  # body.set_torques's call itself: one Python frame less per physics step
         self.command_in_force = np.zeros(body.n_joints)
 
     def reset(self, joint_positions: np.ndarray) -> None:
         self.command_in_force = np.zeros(self.body.n_joints)  # no torque until the first action
+        self._torques = self.command_in_force.tolist()
 
     def command(self, action: np.ndarray) -> None:
         self.command_in_force = action * self._limits
         self._torques = self.command_in_force.tolist()
         if self._send_at_command:
-            self._send(self._torques)
+            self._send(forces=self._torques)
 
     def before_substep(self) -> None:
-        self._send(self._torques)
+        self._send(forces=self._torques)
 
     def applied_torques(self, state: BodyState) -> np.ndarray:
         # PyBullet reports no applied motor torque under TORQUE_CONTROL (always 0): the commanded torques,
         # which act for the whole control step on either stepping path, are the applied ones.
         return self.command_in_force
+
+    def joint_powers(self, joint_states) -> list[float]:
+        return [abs(t * s[1]) for t, s in zip(self._torques, joint_states)]  # the commanded torques, as above
