@@ -132,7 +132,7 @@ class PDServos:
         self.kp = np.asarray(kp, dtype=np.float64)
         self.kd = np.asarray(kd, dtype=np.float64)
         self.torque_limits = np.asarray(torque_limits, dtype=np.float64)
-        self._negative_limits = -self.torque_limits  # the offsets' lower bound, built once
+        self._torque_floats = self.torque_limits.tolist()
         self.dt = float(physics_dt)
         n = len(joint_ids)
         ids = list(joint_ids)
@@ -156,10 +156,9 @@ class PDServos:
         self._target_list = [0.0] * n
         self._offsets = np.zeros(n)
         self._offset_list: list[float] | None = None
-        self._servo_limits = self.torque_limits.copy()
         # Lists for the per-physics-step path: 17 Python floats beat small numpy arrays there.
         self._kp_list, self._kd_list = self.kp.tolist(), self.kd.tolist()
-        self._limit_list = self._servo_limits.tolist()
+        self._limit_list = self.torque_limits.tolist()  # the servos' share of the limits (all of it, no offsets)
         #: The servos' torque bound of the last physics step plus the offsets (N*m): what the motors could
         #: apply; the env reports the motors' actual torque.
         self.offsets = self._offsets
@@ -177,14 +176,17 @@ class PDServos:
         """
         self._targets = targets
         self._target_list = targets.tolist()
-        lim = self.torque_limits
-        self._offsets = np.minimum(np.maximum(offsets, self._negative_limits), lim)
+        # In plain floats (17 of them cost less than numpy's calls), the same arithmetic as
+        # np.minimum(np.maximum(offsets, -lim), lim) and lim - abs(offset).
+        clipped = [
+            -lim if o < -lim else (lim if o > lim else o) for o, lim in zip(offsets.tolist(), self._torque_floats)
+        ]
+        self._offsets = np.array(clipped)
         self.offsets = self._offsets
-        self.offset_floats = self._offsets.tolist()
+        self.offset_floats = clipped
         # The offset comes first: the servo has what is left of the limit.
-        self._servo_limits = lim - np.abs(self._offsets)
-        self._limit_list = self._servo_limits.tolist()
-        self._offset_list = self.offset_floats if self._offsets.any() else None
+        self._limit_list = [lim - abs(o) for o, lim in zip(clipped, self._torque_floats)]
+        self._offset_list = clipped if any(clipped) else None
 
     def apply(self) -> None:
         """Send the motor command for the coming physics step (a ``before_substep`` hook)."""

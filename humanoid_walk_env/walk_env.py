@@ -658,7 +658,8 @@ class HumanoidWalkEnv(gym.Env):
         by default one sample at the step's end (the last physics step's torques times the joint speeds)."""
         if self._power is not None:
             return self._mean_power
-        return float(np.abs(self._actuator.applied_torques(s) * s.joint_velocities).sum())
+        p = self._actuator.applied_torques(s) * s.joint_velocities
+        return float(_add_reduce(np.abs(p, out=p)))  # in place: the same floats, one array fewer
 
     def _power_states(self) -> tuple | None:
         """The joint states the physics-rate power hook read after the last physics step, when nothing after it
