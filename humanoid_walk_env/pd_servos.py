@@ -181,7 +181,7 @@ class PDServos:
         clipped = [
             -lim if o < -lim else (lim if o > lim else o) for o, lim in zip(offsets.tolist(), self._torque_floats)
         ]
-        self._offsets = np.array(clipped)
+        self._offsets = np.array(clipped, dtype=np.float64)
         self.offsets = self._offsets
         self.offset_floats = clipped
         # The offset comes first: the servo has what is left of the limit.
